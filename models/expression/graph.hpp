@@ -1,0 +1,92 @@
+// Expression DAG: hash-consed nodes, light simplification on construction, symbolic derivatives.
+//
+// Nodes are created bottom-up and never removed, so a node's children always have smaller ids:
+// id order is a topological order, which the tape compiler (tape.hpp) relies on. Building the
+// same operation on the same children twice returns the same id (hash-consing), so common
+// subexpressions (within f, and between f and its derivatives) are stored and evaluated once.
+//
+// Simplification rules (applied when a node is built; enough to keep derivatives small):
+//   constant folding of every operation; x+0, 0+x, x-0, x*1, 1*x, x/1, x^1 -> x;
+//   x*0, 0*x, 0/x, x-x -> 0; x^0, 1^x -> 1; 0-x, -1*x -> -x; -(-x) -> x; x+(-y) -> x-y;
+//   x-(-y) -> x+y; (-x)+y -> y-x; children of + and * are put in id order (so y*x == x*y).
+// The rules x*0 -> 0 and x-x -> 0 assume finite x (as every computer algebra code generator
+// does): an infinite or NaN x would give NaN instead.
+#pragma once
+#include <cstdint>
+#include <span>
+#include <string>
+#include <unordered_map>
+#include <vector>
+
+namespace models {
+
+/// Operations of the DAG. `PowInt`, `Sign` and `Step` are internal: the parser never produces
+/// them (Sign and Step appear in derivatives of abs/min/max; PowInt only on tapes).
+enum class Op : std::uint8_t {
+  Const, Var,                                   // leaves
+  Neg, Exp, Log, Sqrt, Sin, Cos, Tan, Asin, Acos, Atan, Sinh, Cosh, Tanh, Abs,
+  Sign,                                         // sign(u) in {-1, 0, 1}
+  Step,                                         // step(u) = 1 if u >= 0 else 0
+  Add, Sub, Mul, Div, Pow, Atan2, Min, Max,     // binary
+  PowInt,                                       // tape only: u^n, integer n kept in the instruction
+};
+
+/// Number of operands of `op` (0, 1 or 2).
+int arity(Op op);
+
+using NodeId = std::int32_t;
+
+/// One DAG node. Const: `value`; Var: `var` = variable index; others: children `a` (and `b`).
+struct Node {
+  Op op = Op::Const;
+  NodeId a = -1;
+  NodeId b = -1;
+  int var = -1;
+  double value = 0.0;
+};
+
+/// A growing DAG of scalar expressions over variables 0..n-1 (the caller gives them meaning,
+/// e.g. states then parameters). Not thread-safe.
+class ExprGraph {
+ public:
+  /// A constant leaf (constants are compared by bit pattern).
+  NodeId constant(double v);
+  /// The leaf for variable `index` (>= 0).
+  NodeId variable(int index);
+  /// op(a) with simplification; `op` must have arity 1.
+  NodeId unary(Op op, NodeId a);
+  /// op(a, b) with simplification; `op` must have arity 2.
+  NodeId binary(Op op, NodeId a, NodeId b);
+
+  NodeId add(NodeId a, NodeId b) { return binary(Op::Add, a, b); }
+  NodeId sub(NodeId a, NodeId b) { return binary(Op::Sub, a, b); }
+  NodeId mul(NodeId a, NodeId b) { return binary(Op::Mul, a, b); }
+  NodeId div(NodeId a, NodeId b) { return binary(Op::Div, a, b); }
+  NodeId neg(NodeId a) { return unary(Op::Neg, a); }
+
+  /// ∂node/∂(variable `var`), symbolic; memoised, so repeated calls share all work.
+  NodeId derivative(NodeId node, int var);
+
+  const Node& node(NodeId id) const { return nodes_[static_cast<std::size_t>(id)]; }
+  bool is_constant(NodeId id, double v) const;
+  int size() const { return static_cast<int>(nodes_.size()); }
+
+  /// Fully parenthesised infix text (for tests and diagnostics); variables named by `names`
+  /// (index i -> names[i]; "v<i>" when out of range).
+  std::string to_string(NodeId id, std::span<const std::string> names = {}) const;
+
+ private:
+  NodeId intern(const Node& n);
+
+  struct KeyHash {
+    std::size_t operator()(const Node& n) const noexcept;
+  };
+  struct KeyEq {
+    bool operator()(const Node& x, const Node& y) const noexcept;
+  };
+  std::vector<Node> nodes_;
+  std::unordered_map<Node, NodeId, KeyHash, KeyEq> index_;
+  std::unordered_map<std::uint64_t, NodeId> derivative_memo_;  // (node << 32 | var) -> derivative
+};
+
+}  // namespace models
