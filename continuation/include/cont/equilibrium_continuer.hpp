@@ -1,0 +1,85 @@
+// Pseudo-arclength continuation of one equilibrium branch, with stability and special points.
+//
+// The caller owns the loop (BifurcationKit's iterator): `while (run.advance()) {...}`; the branch
+// so far stays valid if the caller stops early. Keller's pseudo-arclength method: predictor along
+// the unit tangent, Newton corrector on the plane normal to it, adaptive step (grow after easy
+// convergence, halve on failure down to ds_min, then stop cleanly).
+#pragma once
+#include <functional>
+#include <optional>
+
+#include "cont/equilibrium_problem.hpp"
+#include "cont/point.hpp"
+#include "cont/spectrum.hpp"
+#include "cont/locate.hpp"
+
+namespace cont {
+
+/// A corrected start: the point and the tangent to follow.
+struct BranchStart {
+  Vec y;      ///< (u, p_free)
+  Vec t;      ///< unit tangent, oriented in the direction to follow
+  std::string from = "start";
+  /// The start is itself a labelled point (BP, restart label): recorded as the first row, and no
+  /// event is sought on the first step, which begins at a singular point.
+  std::string start_label;
+  PointType start_type = PointType::EP;
+};
+
+/// Corrects `u_guess` at p = params[free] by Newton and orients the tangent towards +p.
+/// Throws StartError when Newton fails or ∂f/∂u is singular there.
+BranchStart start_from_guess(const EquilibriumProblem& prob, const Vec& u_guess,
+                             const Settings& s);
+
+class EquilibriumContinuer {
+ public:
+  /// Called for every special point once it is located (before it is stored): compute l1,
+  /// switching directions, etc.
+  using SpecialHook = std::function<void(SpecialPoint&)>;
+
+  EquilibriumContinuer(const EquilibriumProblem& prob, const Settings& s, Labeler& labels,
+                       BranchStart start, int branch_id, SpecialHook hook = {});
+
+  /// One accepted step (with any special points located in it). False when the branch ended.
+  bool advance();
+  bool finished() const { return finished_; }
+  const Branch& branch() const { return branch_; }
+  Branch take_branch() && { return std::move(branch_); }
+  double step_size() const { return ds_; }
+  /// Ends the branch here (EP at the last point), e.g. on a user interrupt.
+  void stop(const std::string& reason, bool complete);
+
+ private:
+  struct Tests {
+    double lp = 0.0;   ///< dp/ds
+    int bp_sign = 1;   ///< sign of det [f_y; tᵀ]
+    int n_unstable = 0;
+    int n_unstable_complex = 0;
+  };
+  Point make_point(const Vec& y, const Vec& t, int iterations, bool with_vectors,
+                   Spectrum* spectrum_out = nullptr) const;
+  Tests tests_at(const Vec& y, const Vec& t, const Spectrum& spec) const;
+  /// Locates the special points between the last point and the candidate; false if the step
+  /// must be retried with a smaller step (ambiguous crossing).
+  bool handle_events(const StepPoint& p0, const Tests& t0, const Spectrum& spec0,
+                     const StepPoint& p1, const Tests& t1, const Spectrum& spec1,
+                     bool& leaves_bounds);
+  void add_special(PointType type, const StepPoint& at, const Interval& bracket, bool converged,
+                   const std::string& note, std::optional<Complex> hopf_lambda = std::nullopt);
+  void add_end(const std::string& note);
+
+  const EquilibriumProblem& prob_;
+  Settings s_;
+  Labeler& labels_;
+  SpecialHook hook_;
+  Branch branch_;
+  Vec y_, t_;
+  Tests tests_;
+  Spectrum spec_;
+  double ds_;
+  double arclength_ = 0.0;
+  bool skip_events_ = false;
+  bool finished_ = false;
+};
+
+}  // namespace cont

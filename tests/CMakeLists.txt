@@ -1,0 +1,30 @@
+# One doctest executable per area; every TEST_CASE becomes a ctest test with the area's label.
+# Long validation runs carry the label "long" and are excluded from the default suite
+# (tools/test runs `ctest -LE long`; `ctest -L long` runs them).
+include(${doctest_DIR}/doctest.cmake)
+
+add_library(test_main STATIC test_main.cpp)
+target_link_libraries(test_main PUBLIC doctest::doctest)
+
+function(aerobif_test_area area)
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/*.cpp)
+  if(NOT sources)
+    return()
+  endif()
+  add_executable(test_${area} ${sources})
+  target_link_libraries(test_${area} PRIVATE test_main ${ARGN})
+  target_include_directories(test_${area} PRIVATE ${PROJECT_SOURCE_DIR})
+  doctest_discover_tests(test_${area} TEST_PREFIX "${area}: " PROPERTIES LABELS ${area}
+                         WORKING_DIRECTORY ${PROJECT_BINARY_DIR})
+endfunction()
+
+aerobif_test_area(continuation cont_core)
+aerobif_test_area(expression models)
+aerobif_test_area(hgw models)
+aerobif_test_area(integration models cont_core)
+aerobif_test_area(tools aerobif_lib)
+
+# Dependency rule: models/ and cfd/ never include the continuation engine.
+add_test(NAME "deps: models and cfd do not include cont"
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_deps.sh ${PROJECT_SOURCE_DIR})
+set_tests_properties("deps: models and cfd do not include cont" PROPERTIES LABELS deps)

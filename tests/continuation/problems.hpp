@@ -1,0 +1,106 @@
+// Closed-form test problems for the continuation engine, each with exact special points.
+#pragma once
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include <cont/system.hpp>
+
+namespace testproblems {
+using cont::CVecRef;
+using cont::MatRef;
+using cont::VecRef;
+
+/// f = −p − x²: equilibria x = ±√(−p) for p ≤ 0, fold (LP) at p = 0, x = 0; stable for x > 0.
+struct Fold {
+  std::vector<std::string> names{"p"};
+  int dim() const { return 1; }
+  const std::vector<std::string>& param_names() const { return names; }
+  void rhs(CVecRef x, CVecRef p, VecRef f) const { f[0] = -p[0] - x[0] * x[0]; }
+};
+
+/// f = p x − x²: transcritical BP at (0, 0); branches x = 0 and x = p.
+struct Transcritical {
+  std::vector<std::string> names{"p"};
+  int dim() const { return 1; }
+  const std::vector<std::string>& param_names() const { return names; }
+  void rhs(CVecRef x, CVecRef p, VecRef f) const { f[0] = p[0] * x[0] - x[0] * x[0]; }
+  void jacobian(CVecRef x, CVecRef p, MatRef J) const { J(0, 0) = p[0] - 2 * x[0]; }
+};
+
+/// Supercritical pitchfork with a shifted parameter: f = (p − c) x − x³, plus a stable
+/// second state y' = −y (so n = 2). BP at p = c; emanating branches x = ±√(p − c).
+struct Pitchfork {
+  double c = 0.3;
+  std::vector<std::string> names{"p"};
+  int dim() const { return 2; }
+  const std::vector<std::string>& param_names() const { return names; }
+  void rhs(CVecRef x, CVecRef p, VecRef f) const {
+    f[0] = (p[0] - c) * x[0] - x[0] * x[0] * x[0];
+    f[1] = -x[1];
+  }
+};
+
+/// Hopf normal form in Cartesian coordinates, with a third decoupled stable state:
+///   x' = (μ − μ0) x − ω y + σ x (x² + y²),  y' = ω x + (μ − μ0) y + σ y (x² + y²),  z' = −z.
+/// Hopf at μ = μ0 with frequency ω. With ⟨q, q⟩ = 1, q = (1, −i, 0)/√2, the complex coordinate
+/// is w = x + iy = √2 z, so ż = iωz + 2σ z|z|² and l1 = Re(c1)/ω = 2σ/ω exactly.
+struct HopfNormalForm {
+  double mu0 = 0.5, omega = 2.0, sigma = -1.0;
+  std::vector<std::string> names{"mu"};
+  int dim() const { return 3; }
+  const std::vector<std::string>& param_names() const { return names; }
+  void rhs(CVecRef u, CVecRef p, VecRef f) const {
+    const double x = u[0], y = u[1], r2 = x * x + y * y, m = p[0] - mu0;
+    f[0] = m * x - omega * y + sigma * x * r2;
+    f[1] = omega * x + m * y + sigma * y * r2;
+    f[2] = -u[2];
+  }
+};
+
+/// Brusselator: x' = a − (b + 1)x + x²y, y' = bx − x²y. Equilibrium (a, b/a); Hopf at b = 1 + a²,
+/// ω = a. l1 (Kuznetsov normalisation) is checked against the closed-form derivative route.
+struct Brusselator {
+  std::vector<std::string> names{"a", "b"};
+  int dim() const { return 2; }
+  const std::vector<std::string>& param_names() const { return names; }
+  void rhs(CVecRef u, CVecRef p, VecRef f) const {
+    const double x = u[0], y = u[1], a = p[0], b = p[1];
+    f[0] = a - (b + 1) * x + x * x * y;
+    f[1] = b * x - x * x * y;
+  }
+  void jacobian(CVecRef u, CVecRef p, MatRef J) const {
+    const double x = u[0], y = u[1], b = p[1];
+    J << -(b + 1) + 2 * x * y, x * x, b - 2 * x * y, -x * x;
+  }
+  void second_derivative(CVecRef u, CVecRef, CVecRef a, CVecRef c, VecRef out) const {
+    // f1 = … + x²y: D² = 2y·a_x c_x + 2x(a_x c_y + a_y c_x); f2 = −that.
+    const double x = u[0], y = u[1];
+    const double v = 2 * y * a[0] * c[0] + 2 * x * (a[0] * c[1] + a[1] * c[0]);
+    out << v, -v;
+  }
+  void third_derivative(CVecRef, CVecRef, CVecRef a, CVecRef b, CVecRef c, VecRef out) const {
+    const double v = 2 * (a[0] * b[0] * c[1] + a[0] * b[1] * c[0] + a[1] * b[0] * c[0]);
+    out << v, -v;
+  }
+};
+
+/// Three states with two Hopf points: a Hopf normal-form pair whose linear growth rate is
+/// (μ − 1)(3 − μ)·(−1) … i.e. g(μ) = −(μ − 1)(μ − 3): unstable for 1 < μ < 3. Hopf at μ = 1 and 3,
+/// ω = 1 + μ/2 (1.5 and 2.5), l1 = 2σ/ω; the third state z' = −z + x² is slaved (shifts nothing
+/// at the equilibrium u = 0 but gives B ≠ 0).
+struct TwoHopf {
+  double sigma = -1.0;
+  std::vector<std::string> names{"mu"};
+  int dim() const { return 3; }
+  const std::vector<std::string>& param_names() const { return names; }
+  void rhs(CVecRef u, CVecRef p, VecRef f) const {
+    const double x = u[0], y = u[1], mu = p[0], r2 = x * x + y * y;
+    const double g = (mu - 1.0) * (3.0 - mu), w = 1.0 + 0.5 * mu;
+    f[0] = g * x - w * y + sigma * x * r2;
+    f[1] = w * x + g * y + sigma * y * r2;
+    f[2] = -u[2] + x * x;
+  }
+};
+
+}  // namespace testproblems

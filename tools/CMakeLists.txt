@@ -1,0 +1,11 @@
+# The aerobif command line: glue between continuation/ and models/ (and later cfd/).
+file(GLOB AEROBIF_LIB_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/aerobif/*.cpp)
+list(FILTER AEROBIF_LIB_SOURCES EXCLUDE REGEX ".*/main\\.cpp$")
+add_library(aerobif_lib STATIC ${AEROBIF_LIB_SOURCES})
+target_include_directories(aerobif_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(aerobif_lib PUBLIC cont_core models fmt::fmt tomlplusplus::tomlplusplus
+                      nlohmann_json::nlohmann_json CLI11::CLI11)
+target_compile_definitions(aerobif_lib PUBLIC AEROBIF_VERSION="${PROJECT_VERSION}"
+                           AEROBIF_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_executable(aerobif ${CMAKE_CURRENT_SOURCE_DIR}/aerobif/main.cpp)
+target_link_libraries(aerobif PRIVATE aerobif_lib)

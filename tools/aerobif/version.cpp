@@ -1,0 +1,5 @@
+#include "aerobif/version.hpp"
+
+namespace aerobif {
+std::string version() { return AEROBIF_VERSION; }
+}  // namespace aerobif
