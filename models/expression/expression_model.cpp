@@ -72,8 +72,8 @@ ExpressionModel::ExpressionModel(std::vector<std::string> states,
     if (!text[static_cast<std::size_t>(i)]) {
       const std::string& s = states_[static_cast<std::size_t>(i)];
       throw ExpressionError(key_prefix + "." + s, 0,
-                            cat("no equation for state '", s, "' (", std::to_string(n), " states, ",
-                                std::to_string(equations.size()), " equations)"));
+                            cat("no equation for state '", s, "' (", std::to_string(n), n == 1 ? " state, " : " states, ",
+                                std::to_string(equations.size()), equations.size() == 1 ? " equation)" : " equations)"));
     }
   }
 
