@@ -77,7 +77,17 @@ EquilibriumRun run_equilibria(const EquilibriumProblem& prob, const Settings& s,
     };
     // A switched branch that runs into a branch point already handled stops there: beyond it
     // every branch is already queued or computed.
-    while (cont.advance()) {
+    // A model that throws mid-branch (a NaN guard, a failed solve) ends this branch, not the
+    // run: what was computed stays.
+    auto advance = [&] {
+      try {
+        return cont.advance();
+      } catch (const std::exception& e) {
+        cont.stop(fmt::format("error: {}", e.what()), false);
+        return false;
+      }
+    };
+    while (advance()) {
       report_specials();
       if (observer.on_point) observer.on_point(cont.branch());
       if (observer.interrupted && observer.interrupted()) {

@@ -1,1 +1,68 @@
-int main() { return 0; }
+// aerobif — nonlinear aeroelastic stability of very flexible wings.
+//   aerobif diagram CASE.toml [--out DIR] [--set NAME=VALUE ...] [--quiet]
+//   aerobif list RUN_DIR
+//   aerobif plot RUN_DIR [--measure NAME] [--units si|imperial]
+// Exit codes: 0 complete, 1 internal error, 2 bad input, 3 partial result.
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+
+#include "aerobif/cmd_diagram.hpp"
+#include "aerobif/cmd_inspect.hpp"
+#include "aerobif/input_error.hpp"
+#include "aerobif/version.hpp"
+
+int main(int argc, char** argv) {
+  using namespace aerobif;
+  CLI::App app{"aerobif: bifurcation analysis of nonlinear aeroelastic models (equilibria, "
+               "flutter/Hopf points, limit cycles)"};
+  app.set_version_flag("--version", "aerobif " + version());
+  app.require_subcommand(1);
+
+  DiagramOptions diagram;
+  for (int i = 0; i < argc; ++i) diagram.argv.emplace_back(argv[i]);
+  auto* dg = app.add_subcommand("diagram", "Continue equilibria in one parameter: stability, "
+                                           "folds (LP), Hopf points (HB, with l1), branch points "
+                                           "(BP, with switching); write the run directory and plot");
+  dg->add_option("case", diagram.case_file, "case file (TOML)")->required();
+  dg->add_option("--out", diagram.out_dir, "run directory (default: runs/<case name>)");
+  dg->add_option("--set", diagram.set,
+                 "override NAME=VALUE: a model parameter (e.g. V=20) or a dotted case-file key "
+                 "(e.g. continuation.ds=0.01); repeatable");
+  dg->add_flag("--quiet,-q", diagram.quiet, "no progress and no summary on the terminal");
+  bool no_plot = false;
+  dg->add_flag("--no-plot", no_plot, "write the data only, no diagram.png/svg");
+
+  std::string list_dir;
+  auto* ls = app.add_subcommand("list", "List the labelled points of a run directory");
+  ls->add_option("run_dir", list_dir, "run directory")->required();
+
+  PlotOptions plot;
+  auto* pl = app.add_subcommand("plot", "Redraw a run's diagram (diagram.png and diagram.svg)");
+  pl->add_option("run_dir", plot.run_dir, "run directory")->required();
+  pl->add_option("--measure", plot.measure,
+                 "plotted quantity: a state, a monitor, or 'norm' (default: the run's)");
+  pl->add_option("--units", plot.units, "si | imperial (speeds in ft/s, lengths in ft)")
+      ->check(CLI::IsMember({"si", "imperial"}));
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? exit_ok : exit_bad_input;
+  }
+  try {
+    if (*dg) {
+      diagram.plot = !no_plot;
+      return run_diagram(diagram);
+    }
+    if (*ls) return run_list(list_dir);
+    if (*pl) return run_plot(plot);
+  } catch (const InputError& e) {
+    fmt::print(stderr, "{}\n", e.what());
+    return exit_bad_input;
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "aerobif: internal error: {}\n", e.what());
+    return exit_internal;
+  }
+  return exit_internal;
+}

@@ -1,0 +1,277 @@
+#include "aerobif/case_file.hpp"
+
+#include <cmath>
+#include <filesystem>
+#include <fmt/format.h>
+#include <set>
+#include <sstream>
+#include <toml++/toml.h>
+
+#include "aerobif/input_error.hpp"
+
+namespace aerobif {
+namespace {
+
+class Reader {
+ public:
+  explicit Reader(std::string file) : file_(std::move(file)) {}
+  [[noreturn]] void fail(const std::string& key, const std::string& reason) const {
+    throw InputError(file_, key, reason);
+  }
+  void only_keys(const toml::table& t, const std::string& where,
+                 const std::set<std::string>& allowed) const {
+    for (auto&& [k, v] : t)
+      if (!allowed.count(std::string(k.str()))) {
+        std::string list;
+        for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
+        fail(join(where, std::string(k.str())), fmt::format("unknown key (expected one of: {})", list));
+      }
+  }
+  static std::string join(const std::string& a, const std::string& b) {
+    return a.empty() ? b : a + "." + b;
+  }
+  double number(const toml::node& n, const std::string& key) const {
+    if (auto v = n.as_floating_point()) return check_finite(v->get(), key);
+    if (auto v = n.as_integer()) return static_cast<double>(v->get());
+    fail(key, fmt::format("expected a number, got {}", type_name(n)));
+  }
+  double check_finite(double v, const std::string& key) const {
+    if (!std::isfinite(v)) fail(key, "must be a finite number");
+    return v;
+  }
+  long integer(const toml::node& n, const std::string& key) const {
+    if (auto v = n.as_integer()) return static_cast<long>(v->get());
+    if (auto v = n.as_floating_point(); v && std::floor(v->get()) == v->get())
+      return static_cast<long>(v->get());
+    fail(key, fmt::format("expected an integer, got {}", type_name(n)));
+  }
+  bool boolean(const toml::node& n, const std::string& key) const {
+    if (auto v = n.as_boolean()) return v->get();
+    fail(key, fmt::format("expected true or false, got {}", type_name(n)));
+  }
+  std::string string(const toml::node& n, const std::string& key) const {
+    if (auto v = n.as_string()) return v->get();
+    fail(key, fmt::format("expected a string, got {}", type_name(n)));
+  }
+  const toml::table& table(const toml::node& n, const std::string& key) const {
+    if (auto t = n.as_table()) return *t;
+    fail(key, fmt::format("expected a table, got {}", type_name(n)));
+  }
+  const toml::array& array(const toml::node& n, const std::string& key) const {
+    if (auto a = n.as_array()) return *a;
+    fail(key, fmt::format("expected an array, got {}", type_name(n)));
+  }
+  static std::string type_name(const toml::node& n) {
+    switch (n.type()) {
+      case toml::node_type::string: return "a string";
+      case toml::node_type::integer: return "an integer";
+      case toml::node_type::floating_point: return "a number";
+      case toml::node_type::boolean: return "a boolean";
+      case toml::node_type::array: return "an array";
+      case toml::node_type::table: return "a table";
+      default: return "a date/time";
+    }
+  }
+  const std::string& file() const { return file_; }
+
+ private:
+  std::string file_;
+};
+
+/// Parses VALUE of --set in TOML syntax; a bare word that is not TOML is taken as a string.
+toml::table parse_value(const std::string& value) {
+  try {
+    return toml::parse("v = " + value);
+  } catch (const toml::parse_error&) {
+    toml::table t;
+    t.insert("v", value);
+    return t;
+  }
+}
+
+void apply_override(toml::table& root, const std::string& text, CaseSpec& spec) {
+  const auto eq = text.find('=');
+  if (eq == std::string::npos || eq == 0)
+    throw InputError("--set", text, "expected NAME=VALUE");
+  std::string name = text.substr(0, eq);
+  const std::string value = text.substr(eq + 1);
+  while (!name.empty() && name.back() == ' ') name.pop_back();
+  std::vector<std::string> path;
+  if (name.find('.') == std::string::npos) {
+    path = {"model", "parameters", name};
+    spec.set_parameters.push_back(name);
+  } else {
+    std::stringstream ss(name);
+    for (std::string part; std::getline(ss, part, '.');) path.push_back(part);
+  }
+  toml::table* t = &root;
+  for (std::size_t i = 0; i + 1 < path.size(); ++i) {
+    toml::node* child = t->get(path[i]);
+    if (!child) {
+      t->insert(path[i], toml::table{});
+      child = t->get(path[i]);
+    }
+    if (!child->is_table()) throw InputError("--set", name, "is not inside a table");
+    t = child->as_table();
+  }
+  toml::table v = parse_value(value);
+  t->insert_or_assign(path.back(), *v.get("v"));
+}
+
+ModelSpec read_model(const Reader& r, const toml::table& root) {
+  ModelSpec m;
+  const toml::node* node = root.get("model");
+  if (!node) r.fail("model", "missing table [model]");
+  const toml::table& t = r.table(*node, "model");
+  if (auto b = t.get("builtin")) {
+    m.builtin = r.string(*b, "model.builtin");
+    r.only_keys(t, "model", {"builtin", "parameters", "options"});
+  } else {
+    r.only_keys(t, "model", {"states", "parameters", "equations", "options"});
+    const toml::node* states = t.get("states");
+    if (!states) r.fail("model.states", "missing (or give model.builtin)");
+    const toml::array& a = r.array(*states, "model.states");
+    if (a.empty()) r.fail("model.states", "must list at least one state");
+    for (std::size_t i = 0; i < a.size(); ++i)
+      m.states.push_back(r.string(a[i], fmt::format("model.states[{}]", i)));
+    const toml::node* eqs = t.get("equations");
+    if (!eqs) r.fail("model.equations", "missing table [model.equations]");
+    for (auto&& [k, v] : r.table(*eqs, "model.equations"))
+      m.equations.emplace_back(std::string(k.str()),
+                               r.string(v, "model.equations." + std::string(k.str())));
+    if (t.get("options")) r.fail("model.options", "options apply to built-in models only");
+  }
+  if (auto p = t.get("parameters"))
+    for (auto&& [k, v] : r.table(*p, "model.parameters"))
+      m.parameters.emplace_back(std::string(k.str()),
+                                r.number(v, "model.parameters." + std::string(k.str())));
+  if (auto o = t.get("options"))
+    for (auto&& [k, v] : r.table(*o, "model.options")) {
+      std::ostringstream os;
+      if (v.is_string()) os << '"' << v.as_string()->get() << '"';
+      else if (v.is_table() || v.is_array()) r.fail("model.options." + std::string(k.str()), "expected a number, boolean or string");
+      else v.visit([&](auto&& x) { os << x; });
+      m.options.emplace_back(std::string(k.str()), os.str());
+    }
+  return m;
+}
+
+ContinuationSpec read_continuation(const Reader& r, const toml::table& root, PeriodicSpec& per) {
+  ContinuationSpec c;
+  const toml::node* node = root.get("continuation");
+  if (!node) r.fail("continuation", "missing table [continuation]");
+  const toml::table& t = r.table(*node, "continuation");
+  r.only_keys(t, "continuation",
+              {"parameter", "range", "start", "ds", "ds_min", "ds_max", "max_points", "tolerance",
+               "at", "periodic"});
+  const toml::node* par = t.get("parameter");
+  if (!par) r.fail("continuation.parameter", "missing: name the free parameter");
+  c.parameter = r.string(*par, "continuation.parameter");
+  const toml::node* range = t.get("range");
+  if (!range) r.fail("continuation.range", "missing: give [lo, hi]");
+  const toml::array& ra = r.array(*range, "continuation.range");
+  if (ra.size() != 2) r.fail("continuation.range", "expected two numbers [lo, hi]");
+  c.lo = r.number(ra[0], "continuation.range[0]");
+  c.hi = r.number(ra[1], "continuation.range[1]");
+  if (!(c.lo < c.hi)) r.fail("continuation.range", "empty range: need lo < hi");
+  if (auto s = t.get("start"))
+    for (auto&& [k, v] : r.table(*s, "continuation.start"))
+      c.start.emplace_back(std::string(k.str()),
+                           r.number(v, "continuation.start." + std::string(k.str())));
+  cont::Settings& st = c.settings;
+  st.p_min = c.lo;
+  st.p_max = c.hi;
+  // Step defaults scale with the range, so that a run over [6, 25] m/s and one over [0, 1]
+  // both take a few hundred points at most.
+  const double width = c.hi - c.lo;
+  st.ds = 0.01 * width;
+  st.ds_max = 0.05 * width;
+  st.ds_min = 1e-9 * std::max(1.0, width);
+  auto positive = [&](const char* key, double& out) {
+    if (auto v = t.get(key)) {
+      out = r.number(*v, std::string("continuation.") + key);
+      if (!(out > 0)) r.fail(std::string("continuation.") + key, "must be > 0");
+    }
+  };
+  positive("ds", st.ds);
+  positive("ds_min", st.ds_min);
+  positive("ds_max", st.ds_max);
+  positive("tolerance", st.tolerance);
+  if (!(st.ds_min <= st.ds_max)) r.fail("continuation.ds_min", "must not exceed ds_max");
+  if (!(st.ds_min <= st.ds && st.ds <= st.ds_max))
+    r.fail("continuation.ds", fmt::format("must lie in [ds_min, ds_max] = [{:g}, {:g}]", st.ds_min, st.ds_max));
+  if (auto v = t.get("max_points")) {
+    const long n = r.integer(*v, "continuation.max_points");
+    if (n < 2) r.fail("continuation.max_points", "must be at least 2");
+    st.max_points = static_cast<int>(n);
+  }
+  if (auto v = t.get("at")) {
+    const toml::array& a = r.array(*v, "continuation.at");
+    for (std::size_t i = 0; i < a.size(); ++i)
+      st.at.push_back(r.number(a[i], fmt::format("continuation.at[{}]", i)));
+  }
+  if (auto p = t.get("periodic")) {
+    const toml::table& pt = r.table(*p, "continuation.periodic");
+    r.only_keys(pt, "continuation.periodic", {"enabled", "ntst", "ncol", "max_points", "range"});
+    if (auto v = pt.get("enabled")) per.enabled = r.boolean(*v, "continuation.periodic.enabled");
+    auto count = [&](const char* key, int& out, int lo, int hi) {
+      if (auto v = pt.get(key)) {
+        const long n = r.integer(*v, std::string("continuation.periodic.") + key);
+        if (n < lo || n > hi)
+          r.fail(std::string("continuation.periodic.") + key, fmt::format("must lie in [{}, {}]", lo, hi));
+        out = static_cast<int>(n);
+      }
+    };
+    count("ntst", per.ntst, 2, 100000);
+    count("ncol", per.ncol, 1, 7);
+    count("max_points", per.max_points, 2, 10000000);
+    if (auto v = pt.get("range")) {
+      const toml::array& a = r.array(*v, "continuation.periodic.range");
+      if (a.size() != 2) r.fail("continuation.periodic.range", "expected two numbers [lo, hi]");
+      const double lo = r.number(a[0], "continuation.periodic.range[0]");
+      const double hi = r.number(a[1], "continuation.periodic.range[1]");
+      if (!(lo < hi)) r.fail("continuation.periodic.range", "empty range: need lo < hi");
+      per.range = std::make_pair(lo, hi);
+    }
+  }
+  return c;
+}
+
+PlotSpec read_plot(const Reader& r, const toml::table& root) {
+  PlotSpec p;
+  const toml::node* node = root.get("plot");
+  if (!node) return p;
+  const toml::table& t = r.table(*node, "plot");
+  r.only_keys(t, "plot", {"measure", "units"});
+  if (auto v = t.get("measure")) p.measure = r.string(*v, "plot.measure");
+  if (auto v = t.get("units")) {
+    p.units = r.string(*v, "plot.units");
+    if (p.units != "si" && p.units != "imperial") r.fail("plot.units", "expected \"si\" or \"imperial\"");
+  }
+  return p;
+}
+
+}  // namespace
+
+CaseSpec read_case_file(const std::string& path, const std::vector<std::string>& overrides) {
+  CaseSpec spec;
+  spec.path = path;
+  spec.name = std::filesystem::path(path).stem().string();
+  if (!std::filesystem::exists(path)) throw InputError(path, "-", "no such file");
+  toml::table root;
+  try {
+    root = toml::parse_file(path);
+  } catch (const toml::parse_error& e) {
+    throw InputError(path, fmt::format("line {}, column {}", e.source().begin.line, e.source().begin.column),
+                     fmt::format("malformed TOML: {}", e.description()));
+  }
+  for (const std::string& o : overrides) apply_override(root, o, spec);
+  const Reader r(path);
+  r.only_keys(root, "", {"model", "continuation", "plot"});
+  spec.model = read_model(r, root);
+  spec.continuation = read_continuation(r, root, spec.periodic);
+  spec.plot = read_plot(r, root);
+  return spec;
+}
+
+}  // namespace aerobif

@@ -1,0 +1,137 @@
+#include "aerobif/cmd_diagram.hpp"
+
+#include <atomic>
+#include <csignal>
+#include <fmt/format.h>
+
+#include <cont/equilibrium_run.hpp>
+
+#include "aerobif/case_file.hpp"
+#include "aerobif/input_error.hpp"
+#include "aerobif/model_registry.hpp"
+#include "aerobif/plotting.hpp"
+#include "aerobif/progress.hpp"
+#include "aerobif/run_directory.hpp"
+
+namespace aerobif {
+namespace {
+
+std::atomic<bool> g_interrupted{false};
+extern "C" void on_sigint(int) { g_interrupted = true; }
+
+std::string describe(const cont::SpecialPoint& sp, const std::string& pname, int branch) {
+  std::string s = fmt::format("{:<5} branch {:<2} {} = {:<14.10g}", sp.label, branch, pname, sp.point.p);
+  if (sp.type == cont::PointType::HB)
+    s += fmt::format(" omega = {:<11.7g} l1 = {:<11.4g} {}", sp.omega, sp.first_lyapunov, sp.criticality);
+  if (sp.located == cont::Located::guess) s += " [location not converged]";
+  if (!sp.note.empty()) s += " (" + sp.note + ")";
+  return s;
+}
+
+cont::Vec start_vector(const CaseSpec& spec, const ModelInstance& model) {
+  const int n = static_cast<int>(model.state_names.size());
+  cont::Vec u = cont::Vec::Zero(n);
+  const auto& start = spec.continuation.start;
+  for (const auto& [name, value] : start) {
+    const int k = model.state_index(name);
+    if (k < 0) throw InputError(spec.path, "continuation.start." + name, "unknown state");
+    u[k] = value;
+  }
+  if (!start.empty() && static_cast<int>(start.size()) != n) {
+    std::string missing;
+    for (const auto& s : model.state_names) {
+      bool given = false;
+      for (const auto& [name, v] : start) given = given || name == s;
+      if (!given) missing += (missing.empty() ? "" : ", ") + s;
+    }
+    throw InputError(spec.path, "continuation.start",
+                     fmt::format("partial table: give every state or none (missing: {})", missing));
+  }
+  return u;
+}
+
+}  // namespace
+
+int run_diagram(const DiagramOptions& opt) {
+  const CaseSpec spec = read_case_file(opt.case_file, opt.set);
+  ModelInstance model = make_model(spec);
+  const int free = model.param_index(spec.continuation.parameter);
+  if (free < 0) {
+    std::string known;
+    for (const auto& n : model.param_names) known += (known.empty() ? "" : ", ") + n;
+    throw InputError(spec.path, "continuation.parameter",
+                     fmt::format("unknown parameter '{}' (known: {})", spec.continuation.parameter, known));
+  }
+  model.params[free] = spec.continuation.lo;
+  if (const std::string bad = model.check_params(model.params); !bad.empty())
+    throw InputError(spec.path, "model.parameters." + bad.substr(0, bad.find(':')),
+                     bad.substr(bad.find(':') == std::string::npos ? 0 : bad.find(':') + 2));
+  const cont::Vec guess = start_vector(spec, model);
+  const cont::Settings& settings = spec.continuation.settings;
+  const std::string& pname = model.param_names[free];
+  const std::string unit = model.unit_of(pname);
+
+  cont::EquilibriumProblem prob(model.system, model.params, free);
+  cont::BranchStart start;
+  try {
+    start = cont::start_from_guess(prob, guess, settings);
+  } catch (const cont::StartError& e) {
+    throw InputError(spec.path, "continuation.start", e.what());
+  }
+
+  // The input is sound: from here on results are written as they come.
+  const std::string out = opt.out_dir.empty() ? "runs/" + spec.name : opt.out_dir;
+  RunDirectory dir(out, spec, model, free);
+  dir.write_manifest(opt.argv);
+  Progress progress(opt.quiet);
+  std::signal(SIGINT, on_sigint);
+  cont::Labeler labels;
+  cont::RunObserver observer;
+  observer.on_point = [&](const cont::Branch& br) {
+    dir.stream_points(br);
+    progress.update(fmt::format("branch {}: {} points, {} = {:.8g} {}", br.id, br.points.size(),
+                                pname, br.points.back().p, unit));
+  };
+  observer.on_special = [&](const cont::Branch& br, const cont::SpecialPoint& sp) {
+    const std::string line = describe(sp, pname, br.id);
+    dir.log(line);
+    progress.message(line);
+  };
+  observer.interrupted = [] { return g_interrupted.load(); };
+  const cont::EquilibriumRun run = cont::run_equilibria(prob, settings, labels, start, 1, observer);
+  progress.finish();
+  std::signal(SIGINT, SIG_DFL);
+
+  std::vector<std::string> warnings;
+  for (const cont::Branch& br : run.branches) {
+    dir.finish_branch(br);
+    if (!br.complete)
+      warnings.push_back(fmt::format("branch {} stopped early: {}", br.id, br.stop_reason));
+  }
+  dir.write_results(run.branches, run.complete, warnings);
+
+  if (!opt.quiet) {
+    fmt::print("{} equilibrium branch{} of {} in {}\n", run.branches.size(),
+               run.branches.size() == 1 ? "" : "es", spec.name, dir.path().string());
+    for (const cont::Branch& br : run.branches)
+      for (const cont::SpecialPoint& sp : br.special) fmt::print("  {}\n", describe(sp, pname, br.id));
+  }
+  if (opt.plot) {
+    const std::string warn = run_plot_script("plot_diagram.py", {dir.path().string()});
+    if (!warn.empty()) {
+      warnings.push_back(warn);
+      fmt::print(stderr, "aerobif: warning: {}\n", warn);
+    } else if (!opt.quiet) {
+      fmt::print("  plot: {}\n", (dir.path() / "diagram.png").string());
+    }
+  }
+  for (const auto& w : warnings) dir.log("warning: " + w);
+  if (!run.complete) {
+    for (const auto& w : warnings)
+      if (w.rfind("no plot", 0) != 0) fmt::print(stderr, "aerobif: warning: {}\n", w);
+    return exit_partial;
+  }
+  return exit_ok;
+}
+
+}  // namespace aerobif

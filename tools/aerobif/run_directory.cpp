@@ -1,0 +1,274 @@
+#include "aerobif/run_directory.hpp"
+
+#include <chrono>
+#include <ctime>
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+#include <toml++/toml.h>
+
+#include "aerobif/version.hpp"
+
+namespace aerobif {
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace {
+constexpr int kLeadingEigenvalues = 6;
+
+json number_or_null(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
+
+json vec_json(const cont::Vec& v) {
+  json a = json::array();
+  for (int i = 0; i < v.size(); ++i) a.push_back(number_or_null(v[i]));
+  return a;
+}
+
+json complex_list(const cont::CVec& v) {
+  json a = json::array();
+  for (int i = 0; i < v.size(); ++i) a.push_back({v[i].real(), v[i].imag()});
+  return a;
+}
+
+std::string now_iso() {
+  const std::time_t t = std::time(nullptr);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&t));
+  return buf;
+}
+
+/// Writes via a temporary file and rename, so a reader never sees a half-written result.
+void write_atomically(const fs::path& path, const std::string& text) {
+  const fs::path tmp = path.string() + ".tmp";
+  {
+    std::ofstream out(tmp);
+    out << text;
+  }
+  fs::rename(tmp, path);
+}
+}  // namespace
+
+RunDirectory::RunDirectory(fs::path dir, const CaseSpec& spec, const ModelInstance& model,
+                           int free_param)
+    : dir_(std::move(dir)), spec_(spec), model_(model), free_(free_param) {
+  fs::create_directories(dir_ / "branches");
+  for (const char* f : {"diagram.json", "special_points.csv", "diagram.png", "diagram.svg"})
+    fs::remove(dir_ / f);
+  for (const auto& e : fs::directory_iterator(dir_ / "branches")) fs::remove(e.path());
+  log_.open(dir_ / "log.txt");
+}
+
+void RunDirectory::log(const std::string& line) {
+  log_ << line << '\n';
+  log_.flush();
+}
+
+std::ofstream& RunDirectory::table_for(const cont::Branch& branch) {
+  auto& slot = tables_[branch.id];
+  if (!slot) {
+    slot = std::make_unique<std::ofstream>(dir_ / "branches" / fmt::format("{}.csv", branch.id));
+    std::ofstream& out = *slot;
+    out << "step,label,type," << model_.param_names[free_] << ",arclength";
+    for (const auto& s : model_.state_names) out << ',' << s;
+    for (const auto& m : model_.monitor_names) out << ',' << m;
+    out << ",n_unstable,stable";
+    for (int k = 1; k <= kLeadingEigenvalues; ++k) out << ",re_lambda" << k << ",im_lambda" << k;
+    out << '\n';
+    written_[branch.id] = 0;
+  }
+  return *slot;
+}
+
+void RunDirectory::write_row(std::ofstream& out, const cont::Branch& branch, std::size_t row) {
+  const cont::Point& pt = branch.points[row];
+  out << row << ',' << pt.label << ',' << (pt.label.empty() ? "" : std::string(cont::to_string(pt.type)))
+      << ',' << fmt::format("{:.15g},{:.10g}", pt.p, pt.arclength);
+  for (int i = 0; i < pt.u.size(); ++i) out << fmt::format(",{:.15g}", pt.u[i]);
+  cont::Vec params = model_.params;
+  params[free_] = pt.p;
+  cont::Vec mon;
+  model_.monitors(pt.u, params, mon);
+  for (int i = 0; i < mon.size(); ++i) out << fmt::format(",{:.15g}", mon[i]);
+  out << ',' << pt.n_unstable << ',' << (pt.stable ? 1 : 0);
+  for (int k = 0; k < kLeadingEigenvalues; ++k) {
+    if (k < pt.eigenvalues.size())
+      out << fmt::format(",{:.12g},{:.12g}", pt.eigenvalues[k].real(), pt.eigenvalues[k].imag());
+    else
+      out << ",,";
+  }
+  out << '\n';
+}
+
+void RunDirectory::stream_points(const cont::Branch& branch) {
+  std::ofstream& out = table_for(branch);
+  std::size_t& done = written_[branch.id];
+  for (; done + 1 < branch.points.size(); ++done) write_row(out, branch, done);
+  out.flush();
+}
+
+void RunDirectory::finish_branch(const cont::Branch& branch) {
+  std::ofstream& out = table_for(branch);
+  std::size_t& done = written_[branch.id];
+  for (; done < branch.points.size(); ++done) write_row(out, branch, done);
+  out.flush();
+}
+
+void RunDirectory::write_results(const std::vector<cont::Branch>& branches, bool complete,
+                                 const std::vector<std::string>& warnings) {
+  const std::string& pname = model_.param_names[free_];
+  json doc;
+  doc["parameter"] = pname;
+  doc["states"] = model_.state_names;
+  doc["monitors"] = model_.monitor_names;
+  json units = json::object();
+  units[pname] = model_.unit_of(pname);
+  for (const auto& s : model_.state_names) units[s] = model_.unit_of(s);
+  for (const auto& m : model_.monitor_names) units[m] = model_.unit_of(m);
+  doc["units"] = units;
+  doc["model"] = model_.kind;
+  doc["default_measure"] = spec_.plot.measure.empty() ? model_.default_measure : spec_.plot.measure;
+  doc["plot_units"] = spec_.plot.units;
+  doc["status"] = complete ? "complete" : "partial";
+  doc["warnings"] = warnings;
+  doc["aerobif_version"] = version();
+  cont::Vec params = model_.params, mon;
+  auto monitors_of = [&](const cont::Point& pt) {
+    params[free_] = pt.p;
+    model_.monitors(pt.u, params, mon);
+    json m = json::object();
+    for (std::size_t i = 0; i < model_.monitor_names.size(); ++i)
+      m[model_.monitor_names[i]] = number_or_null(mon[static_cast<int>(i)]);
+    return m;
+  };
+  json jbranches = json::array();
+  std::ofstream sp_csv;
+  std::string sp_text = "label,type,branch,row," + pname +
+                        ",located,bracket_lo,bracket_hi,omega,first_lyapunov,criticality,n_unstable,note\n";
+  for (const cont::Branch& br : branches) {
+    json jb;
+    jb["id"] = br.id;
+    jb["kind"] = br.kind;
+    jb["from"] = br.from;
+    jb["complete"] = br.complete;
+    jb["stop_reason"] = br.stop_reason;
+    json pts = json::array();
+    for (const cont::Point& pt : br.points) {
+      json jp;
+      jp["p"] = pt.p;
+      jp["u"] = vec_json(pt.u);
+      jp["stable"] = pt.stable;
+      jp["n_unstable"] = pt.n_unstable;
+      jp["monitors"] = monitors_of(pt);
+      if (!pt.label.empty()) jp["label"] = pt.label;
+      pts.push_back(std::move(jp));
+    }
+    jb["points"] = std::move(pts);
+    json specials = json::array();
+    for (const cont::SpecialPoint& sp : br.special) {
+      json js;
+      js["label"] = sp.label;
+      js["type"] = std::string(cont::to_string(sp.type));
+      js["p"] = sp.point.p;
+      js["u"] = vec_json(sp.point.u);
+      js["row"] = sp.row;
+      js["located"] = std::string(cont::to_string(sp.located));
+      js["bracket"] = {number_or_null(sp.bracket.lo), number_or_null(sp.bracket.hi)};
+      js["stable"] = sp.point.stable;
+      js["n_unstable"] = sp.point.n_unstable;
+      js["monitors"] = monitors_of(sp.point);
+      js["eigenvalues"] = complex_list(sp.point.eigenvalues);
+      if (sp.type == cont::PointType::HB) {
+        js["omega"] = number_or_null(sp.omega);
+        js["l1"] = number_or_null(sp.first_lyapunov);
+        js["criticality"] = sp.criticality;
+      }
+      if (sp.critical_vectors.size() > 0) {
+        json vs = json::array();
+        for (int c = 0; c < sp.critical_vectors.cols(); ++c)
+          vs.push_back({{"re", vec_json(sp.critical_vectors.col(c).real())},
+                        {"im", vec_json(sp.critical_vectors.col(c).imag())}});
+        js["critical_vectors"] = std::move(vs);
+      }
+      if (sp.switch_tangent.size() > 0) js["switch_tangent"] = vec_json(sp.switch_tangent);
+      if (!sp.note.empty()) js["note"] = sp.note;
+      specials.push_back(std::move(js));
+      sp_text += fmt::format("{},{},{},{},{:.15g},{},{:.15g},{:.15g},{},{},{},{},\"{}\"\n", sp.label,
+                             cont::to_string(sp.type), br.id, sp.row, sp.point.p,
+                             cont::to_string(sp.located), sp.bracket.lo, sp.bracket.hi,
+                             std::isfinite(sp.omega) ? fmt::format("{:.15g}", sp.omega) : "",
+                             std::isfinite(sp.first_lyapunov) ? fmt::format("{:.10g}", sp.first_lyapunov) : "",
+                             sp.criticality, sp.point.n_unstable, sp.note);
+    }
+    jb["special"] = std::move(specials);
+    jbranches.push_back(std::move(jb));
+  }
+  doc["branches"] = std::move(jbranches);
+  write_atomically(dir_ / "diagram.json", doc.dump(1));
+  write_atomically(dir_ / "special_points.csv", sp_text);
+}
+
+void RunDirectory::write_manifest(const std::vector<std::string>& argv) {
+  toml::table root;
+  toml::table model;
+  if (!spec_.model.builtin.empty()) model.insert("builtin", spec_.model.builtin);
+  else {
+    toml::array states;
+    for (const auto& s : model_.state_names) states.push_back(s);
+    model.insert("states", states);
+  }
+  toml::table params;
+  for (std::size_t i = 0; i < model_.param_names.size(); ++i)
+    params.insert(model_.param_names[i], model_.params[static_cast<int>(i)]);
+  model.insert("parameters", params);
+  if (spec_.model.builtin.empty()) {
+    toml::table eqs;
+    for (const auto& [s, e] : spec_.model.equations) eqs.insert(s, e);
+    model.insert("equations", eqs);
+  } else {
+    toml::table opts;
+    for (const auto& [k, v] : model_.options) opts.insert(k, *toml::parse("v = " + v).get("v"));
+    model.insert("options", opts);
+  }
+  root.insert("model", model);
+  const auto& c = spec_.continuation;
+  const cont::Settings& s = c.settings;
+  toml::table ct;
+  ct.insert("parameter", c.parameter);
+  ct.insert("range", toml::array{c.lo, c.hi});
+  toml::table start;
+  for (std::size_t i = 0; i < model_.state_names.size(); ++i) {
+    double v = 0.0;
+    for (const auto& [n, x] : c.start)
+      if (n == model_.state_names[i]) v = x;
+    start.insert(model_.state_names[i], v);
+  }
+  ct.insert("start", start);
+  ct.insert("ds", s.ds);
+  ct.insert("ds_min", s.ds_min);
+  ct.insert("ds_max", s.ds_max);
+  ct.insert("max_points", s.max_points);
+  ct.insert("tolerance", s.tolerance);
+  toml::array at;
+  for (double v : s.at) at.push_back(v);
+  ct.insert("at", at);
+  toml::table per;
+  per.insert("enabled", spec_.periodic.enabled);
+  per.insert("ntst", spec_.periodic.ntst);
+  per.insert("ncol", spec_.periodic.ncol);
+  per.insert("max_points", spec_.periodic.max_points);
+  const auto range = spec_.periodic.range.value_or(std::make_pair(c.lo, c.hi));
+  per.insert("range", toml::array{range.first, range.second});
+  ct.insert("periodic", per);
+  root.insert("continuation", ct);
+  toml::table plot;
+  plot.insert("measure", spec_.plot.measure.empty() ? model_.default_measure : spec_.plot.measure);
+  plot.insert("units", spec_.plot.units);
+  root.insert("plot", plot);
+  std::ostringstream os;
+  os << "# Resolved case written by aerobif " << version() << " on " << now_iso() << "\n";
+  os << "# source: " << spec_.path << "\n# command:";
+  for (const auto& a : argv) os << ' ' << a;
+  os << "\n# Re-run exactly this case with: aerobif diagram manifest.toml\n\n" << root << "\n";
+  write_atomically(dir_ / "manifest.toml", os.str());
+}
+
+}  // namespace aerobif

@@ -1,0 +1,51 @@
+// The run directory a user gets on disk (STYLE.md §2.3):
+//   manifest.toml  diagram.json  branches/<id>.csv  special_points.csv  diagram.png/.svg  log.txt
+// Branch tables are written as points arrive (a crash or a stop loses nothing); diagram.json and
+// special_points.csv are rewritten after every branch and at the end.
+#pragma once
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <cont/point.hpp>
+
+#include "aerobif/case_file.hpp"
+#include "aerobif/model_registry.hpp"
+
+namespace aerobif {
+
+class RunDirectory {
+ public:
+  /// Creates `dir` (and dir/branches); clears files of an earlier run there.
+  RunDirectory(std::filesystem::path dir, const CaseSpec& spec, const ModelInstance& model,
+               int free_param);
+  const std::filesystem::path& path() const { return dir_; }
+
+  /// Appends the rows of `branch` not yet written, except the last (which may still gain a label).
+  void stream_points(const cont::Branch& branch);
+  /// Writes the remaining rows and closes the branch table.
+  void finish_branch(const cont::Branch& branch);
+  /// diagram.json and special_points.csv for all branches so far.
+  void write_results(const std::vector<cont::Branch>& branches, bool complete,
+                     const std::vector<std::string>& warnings);
+  /// manifest.toml: the case as resolved, every default filled in, tool version and date.
+  void write_manifest(const std::vector<std::string>& argv);
+  void log(const std::string& line);
+
+ private:
+  std::ofstream& table_for(const cont::Branch& branch);
+  void write_row(std::ofstream& out, const cont::Branch& branch, std::size_t row);
+
+  std::filesystem::path dir_;
+  const CaseSpec& spec_;
+  const ModelInstance& model_;
+  int free_;
+  std::map<int, std::unique_ptr<std::ofstream>> tables_;
+  std::map<int, std::size_t> written_;
+  std::ofstream log_;
+};
+
+}  // namespace aerobif
