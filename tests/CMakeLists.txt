@@ -28,3 +28,10 @@ aerobif_test_area(tools aerobif_lib)
 add_test(NAME "deps: models and cfd do not include cont"
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_deps.sh ${PROJECT_SOURCE_DIR})
 set_tests_properties("deps: models and cfd do not include cont" PROPERTIES LABELS deps)
+
+if(TARGET test_tools)
+  add_dependencies(test_tools aerobif)
+  target_compile_definitions(test_tools PRIVATE AEROBIF_BINARY="$<TARGET_FILE:aerobif>"
+                             AEROBIF_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  target_link_libraries(test_tools PRIVATE nlohmann_json::nlohmann_json)
+endif()

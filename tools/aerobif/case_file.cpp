@@ -100,6 +100,13 @@ void apply_override(toml::table& root, const std::string& text, CaseSpec& spec) 
   if (name.find('.') == std::string::npos) {
     path = {"model", "parameters", name};
     spec.set_parameters.push_back(name);
+    // A user-defined model has exactly the parameters its file declares: --set cannot add one.
+    const toml::node* builtin = root.at_path("model.builtin").node();
+    const toml::node* declared = root.at_path("model.parameters").node();
+    const bool known = declared && declared->is_table() && declared->as_table()->contains(name);
+    if (!builtin && !known)
+      throw InputError("--set", name,
+                       "unknown parameter (use a dotted key such as continuation.ds for settings)");
   } else {
     std::stringstream ss(name);
     for (std::string part; std::getline(ss, part, '.');) path.push_back(part);
