@@ -96,6 +96,7 @@ ExpressionModel::ExpressionModel(std::vector<std::string> states,
       jac_pattern_.emplace_back(i, j);
     }
   }
+  jac_dense_ = jac_pattern_.size() == static_cast<std::size_t>(n) * static_cast<std::size_t>(n);
   std::vector<NodeId> f_jac = f;
   f_jac.insert(f_jac.end(), jac.begin(), jac.end());
 
@@ -128,27 +129,26 @@ void ExpressionModel::Compiled::load(const CVec& x, const CVec& p) const {
   for (Eigen::Index k = 0; k < p.size(); ++k) *s++ = p[k];
 }
 
-void ExpressionModel::check_sizes(const CVec& x, const CVec& p, const char* where) const {
-  // Two comparisons per call: cheap next to the tape, and a wrong size would read out of bounds.
-  if (x.size() != dim() || p.size() != static_cast<Eigen::Index>(params_.size())) {
-    throw std::invalid_argument(cat("ExpressionModel::", where, ": x has size ", std::to_string(x.size()),
-                                    " (expected ", std::to_string(dim()), "), p has size ",
-                                    std::to_string(p.size()), " (expected ", std::to_string(params_.size()), ")"));
-  }
+void ExpressionModel::size_error(const char* where, const char* what, Eigen::Index got, Eigen::Index want) {
+  throw std::invalid_argument(cat("ExpressionModel::", where, ": ", what, " has size ", std::to_string(got),
+                                  ", expected ", std::to_string(want)));
 }
 
 void ExpressionModel::rhs(const CVec& x, const CVec& p, Eigen::Ref<Eigen::VectorXd> f) const {
-  check_sizes(x, p, "rhs");
+  check_xp("rhs", x, p);
+  check_size("rhs", "f", f.size(), dim());
   f_.load(x, p);
   f_.tape.run(f_.slots.data());
   for (int i = 0; i < dim(); ++i) f[i] = f_.slots[static_cast<std::size_t>(f_.tape.output_slot(i))];
 }
 
 void ExpressionModel::jacobian(const CVec& x, const CVec& p, Eigen::Ref<Eigen::MatrixXd> J) const {
-  check_sizes(x, p, "jacobian");
+  check_xp("jacobian", x, p);
+  check_size("jacobian", "J rows", J.rows(), dim());
+  check_size("jacobian", "J cols", J.cols(), dim());
   jac_.load(x, p);
   jac_.tape.run(jac_.slots.data());
-  J.setZero();
+  if (!jac_dense_) J.setZero();
   for (std::size_t e = 0; e < jac_pattern_.size(); ++e) {
     J(jac_pattern_[e].first, jac_pattern_[e].second) =
         jac_.slots[static_cast<std::size_t>(jac_.tape.output_slot(static_cast<int>(e)))];
@@ -157,12 +157,15 @@ void ExpressionModel::jacobian(const CVec& x, const CVec& p, Eigen::Ref<Eigen::M
 
 void ExpressionModel::rhs_and_jacobian(const CVec& x, const CVec& p, Eigen::Ref<Eigen::VectorXd> f,
                                        Eigen::Ref<Eigen::MatrixXd> J) const {
-  check_sizes(x, p, "rhs_and_jacobian");
+  check_xp("rhs_and_jacobian", x, p);
+  check_size("rhs_and_jacobian", "f", f.size(), dim());
+  check_size("rhs_and_jacobian", "J rows", J.rows(), dim());
+  check_size("rhs_and_jacobian", "J cols", J.cols(), dim());
   f_jac_.load(x, p);
   f_jac_.tape.run(f_jac_.slots.data());
   const int n = dim();
   for (int i = 0; i < n; ++i) f[i] = f_jac_.slots[static_cast<std::size_t>(f_jac_.tape.output_slot(i))];
-  J.setZero();
+  if (!jac_dense_) J.setZero();
   for (std::size_t e = 0; e < jac_pattern_.size(); ++e) {
     J(jac_pattern_[e].first, jac_pattern_[e].second) =
         f_jac_.slots[static_cast<std::size_t>(f_jac_.tape.output_slot(n + static_cast<int>(e)))];
@@ -170,7 +173,8 @@ void ExpressionModel::rhs_and_jacobian(const CVec& x, const CVec& p, Eigen::Ref<
 }
 
 void ExpressionModel::param_derivative(const CVec& x, const CVec& p, int k, Eigen::Ref<Eigen::VectorXd> df) const {
-  check_sizes(x, p, "param_derivative");
+  check_xp("param_derivative", x, p);
+  check_size("param_derivative", "df", df.size(), dim());
   if (k < 0 || k >= static_cast<int>(params_.size())) {
     throw std::out_of_range(cat("ExpressionModel::param_derivative: parameter index ", std::to_string(k),
                                 " out of range [0, ", std::to_string(params_.size()), ")"));
@@ -198,7 +202,10 @@ void ExpressionModel::run_taylor(std::vector<Taylor<N>>& slots, const CVec& x, c
 
 void ExpressionModel::second_derivative(const CVec& x, const CVec& p, const CVec& a, const CVec& b,
                                         Eigen::Ref<Eigen::VectorXd> out) const {
-  check_sizes(x, p, "second_derivative");
+  check_xp("second_derivative", x, p);
+  check_size("second_derivative", "a", a.size(), dim());
+  check_size("second_derivative", "b", b.size(), dim());
+  check_size("second_derivative", "out", out.size(), dim());
   const int n = dim();
   auto c2 = [&](int i) { return taylor2_[static_cast<std::size_t>(f_.tape.output_slot(i))].c[2]; };
   // D²f[d, d] = 2·c[2] of f(x + t d).
@@ -216,7 +223,11 @@ void ExpressionModel::second_derivative(const CVec& x, const CVec& p, const CVec
 
 void ExpressionModel::third_derivative(const CVec& x, const CVec& p, const CVec& a, const CVec& b,
                                        const CVec& c, Eigen::Ref<Eigen::VectorXd> out) const {
-  check_sizes(x, p, "third_derivative");
+  check_xp("third_derivative", x, p);
+  check_size("third_derivative", "a", a.size(), dim());
+  check_size("third_derivative", "b", b.size(), dim());
+  check_size("third_derivative", "c", c.size(), dim());
+  check_size("third_derivative", "out", out.size(), dim());
   const int n = dim();
   // D³f[d, d, d] = 6·c[3]; the sum of four of them over 24 leaves (1/4) Σ s·t·c[3].
   scratch_.setZero();

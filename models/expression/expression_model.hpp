@@ -97,8 +97,17 @@ class ExpressionModel {
     mutable std::vector<double> slots;
     void load(const Eigen::Ref<const Eigen::VectorXd>& x, const Eigen::Ref<const Eigen::VectorXd>& p) const;
   };
-  void check_sizes(const Eigen::Ref<const Eigen::VectorXd>& x, const Eigen::Ref<const Eigen::VectorXd>& p,
-                   const char* where) const;
+  /// Size checks: a few comparisons per call, cheap next to the tape, while a wrong size would
+  /// read or write out of bounds. Throws std::invalid_argument.
+  static void check_size(const char* where, const char* what, Eigen::Index got, Eigen::Index want) {
+    if (got != want) size_error(where, what, got, want);
+  }
+  [[noreturn]] static void size_error(const char* where, const char* what, Eigen::Index got, Eigen::Index want);
+  void check_xp(const char* where, const Eigen::Ref<const Eigen::VectorXd>& x,
+                const Eigen::Ref<const Eigen::VectorXd>& p) const {
+    check_size(where, "x", x.size(), dim());
+    check_size(where, "p", p.size(), static_cast<Eigen::Index>(params_.size()));
+  }
   /// Loads x + t·(d0 + s1·d1 + s2·d2) and p into the Taylor workspace and runs the f tape.
   template <int N>
   void run_taylor(std::vector<Taylor<N>>& slots, const Eigen::Ref<const Eigen::VectorXd>& x,
@@ -117,6 +126,7 @@ class ExpressionModel {
   std::vector<Compiled> dp_;                     // per parameter: nonzero entries of ∂f/∂p_k
   std::vector<std::vector<int>> dp_rows_;        // per parameter: the rows of those entries
   std::vector<std::pair<int, int>> jac_pattern_;
+  bool jac_dense_ = false;                       // every entry structurally nonzero: no setZero
   mutable std::vector<Taylor<2>> taylor2_;       // f tape workspace for B
   mutable std::vector<Taylor<3>> taylor3_;       // f tape workspace for C
   mutable Eigen::VectorXd scratch_;              // n: partial sums of B and C
