@@ -6,33 +6,47 @@
 // and for a generated 20-state Lorenz-96 ring with a sine term:
 //   x_i' = (x_{i+1} - x_{i-2}) x_{i-1} - x_i + F + c sin(x_i)   (indices mod 20).
 #include <Eigen/Core>
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <fmt/core.h>
 #include <string>
 #include <vector>
 
+#include "cont/system.hpp"
 #include "models/expression/expression_model.hpp"
+
+// The model plugs into the continuation engine with every derivative exact (cont::wrap).
+static_assert(cont::VectorField<models::ExpressionModel> && cont::HasJacobian<models::ExpressionModel> &&
+              cont::HasParamDerivative<models::ExpressionModel> && cont::HasSecondDerivative<models::ExpressionModel> &&
+              cont::HasThirdDerivative<models::ExpressionModel>);
 
 namespace {
 
 using Clock = std::chrono::steady_clock;
 double sink = 0.0;  // results feed this, so the compiler cannot drop the work
 
-/// Calls `body(i)` repeatedly for ~`seconds` and returns calls per second.
+/// Calls `body(i)` repeatedly for ~`seconds`, five times, and returns the best calls per second
+/// (the machine may be shared: the best run is the least disturbed one).
 template <class Body>
-double rate(Body&& body, double seconds = 0.4) {
+double rate(Body&& body, double seconds = 0.1) {
+  double best = 0.0;
   long calls = 0;
-  const auto start = Clock::now();
-  double elapsed = 0.0;
-  long batch = 256;
-  while (elapsed < seconds) {
-    for (long i = 0; i < batch; ++i) body(calls + i);
-    calls += batch;
-    elapsed = std::chrono::duration<double>(Clock::now() - start).count();
-    batch *= 2;
+  for (int rep = 0; rep < 5; ++rep) {
+    long done = 0;
+    long batch = 64;
+    const auto start = Clock::now();
+    double elapsed = 0.0;
+    while (elapsed < seconds) {
+      for (long i = 0; i < batch; ++i) body(calls + i);
+      calls += batch;
+      done += batch;
+      elapsed = std::chrono::duration<double>(Clock::now() - start).count();
+      batch *= 2;
+    }
+    best = std::max(best, static_cast<double>(done) / elapsed);
   }
-  return static_cast<double>(calls) / elapsed;
+  return best;
 }
 
 void row(const char* what, double tape, double cpp) {

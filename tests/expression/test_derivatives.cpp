@@ -231,3 +231,32 @@ TEST_CASE("B and C may write into one of their input vectors" * doctest::test_su
   m.third_derivative(x, p, a, b, out, out);
   CHECK(out == want);
 }
+
+TEST_CASE("B and C through pow with real and variable exponents and atan2 in all quadrants" *
+          doctest::test_suite("expression")) {
+  // These reach Taylor's general pow (x^r with r not an integer, x^y, 2^y) and atan2 in all four
+  // quadrants (y, z of either sign), which the every-function model does not. Same
+  // finite-difference tolerance as above.
+  const models::ExpressionModel m({"x", "y", "z"}, {{"r", 2.5}},
+                                  {{"x", "x^r + x^y + 2^y"}, {"y", "atan2(y, z) + x^-1.5*z"}, {"z", "atan2(z, y)*x^0.5"}});
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> mag(0.3, 2.0);
+  std::bernoulli_distribution negative(0.5);
+  Eigen::VectorXd B(3), C(3);
+  Eigen::MatrixXd J(3, 3);
+  const Eigen::VectorXd p = m.default_params();
+  for (int k = 0; k < 40; ++k) {
+    const Eigen::VectorXd x = Eigen::Vector3d(mag(rng), (negative(rng) ? -1 : 1) * mag(rng),
+                                              (negative(rng) ? -1 : 1) * mag(rng));  // x > 0: pow base
+    const Eigen::VectorXd a = expr_test::random_vector(rng, 3, -1, 1);
+    const Eigen::VectorXd b = expr_test::random_vector(rng, 3, -1, 1);
+    const Eigen::VectorXd c = expr_test::random_vector(rng, 3, -1, 1);
+    m.jacobian(x, p, J);
+    const Eigen::MatrixXd fd = expr_test::fd_jacobian(m, x, p);
+    for (int j = 0; j < 3; ++j) check_fd(J.col(j), fd.col(j));
+    m.second_derivative(x, p, a, b, B);
+    check_fd(B, fd_second(m, x, p, a, b));
+    m.third_derivative(x, p, a, b, c, C);
+    check_fd(C, fd_third(m, x, p, a, b, c));
+  }
+}
