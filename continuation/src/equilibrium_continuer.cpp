@@ -2,12 +2,27 @@
 
 #include <Eigen/LU>
 #include <algorithm>
+#include <chrono>
 #include <fmt/format.h>
 
 #include "cont/locate.hpp"
 #include "cont/test_functions.hpp"
 
 namespace cont {
+namespace {
+/// Adds the seconds elapsed in its scope to a counter.
+class ScopedTimer {
+ public:
+  explicit ScopedTimer(double& sink) : sink_(sink), t0_(std::chrono::steady_clock::now()) {}
+  ~ScopedTimer() {
+    sink_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count();
+  }
+
+ private:
+  double& sink_;
+  std::chrono::steady_clock::time_point t0_;
+};
+}  // namespace
 
 BranchStart start_from_guess(const EquilibriumProblem& prob, const Vec& u_guess,
                              const Settings& s) {
@@ -157,10 +172,16 @@ bool EquilibriumContinuer::handle_events(const StepPoint& p0, const Tests& t0,
     }
     if (z0) {
       HopfTracker track(*z0);
-      Spectrum end_spec = spec1;
-      const double tau0 = z0->real();
-      const double tau1 = HopfTracker(*z0)(end_spec);
-      if ((tau0 > 0) != (tau1 > 0)) {
+      double tau0 = z0->real();
+      double tau1 = HopfTracker(*z0)(spec1);
+      // A point within the stability tolerance of the axis is counted stable: if a step landed
+      // on the crossing, that point is the Hopf point.
+      const double thr = s_.stability_tolerance * std::max(spec0.scale, spec1.scale);
+      if ((tau0 > 0) == (tau1 > 0)) {
+        if (std::abs(tau0) <= thr) tau0 = 0.0;
+        else if (std::abs(tau1) <= thr) tau1 = 0.0;
+      }
+      if (tau0 == 0.0 || tau1 == 0.0 || (tau0 > 0) != (tau1 > 0)) {
         LocateResult r = locate_zero(prob_, s_, p0, p1, tau0, tau1, [&](const StepPoint& q) {
           return track(compute_spectrum(prob_.state_jacobian(q.y)));
         });
@@ -184,7 +205,7 @@ bool EquilibriumContinuer::handle_events(const StepPoint& p0, const Tests& t0,
   }
   for (double v : s_.at) {
     const double a = p0.y[n] - v, b = p1.y[n] - v;
-    if (a != 0.0 && (a > 0) != (b > 0)) {
+    if ((a < 0 && b >= 0) || (a > 0 && b <= 0)) {
       LocateResult r = locate_zero(prob_, s_, p0, p1, a, b,
                                    [&](const StepPoint& q) { return q.y[n] - v; });
       found.push_back({PointType::UZ, r, "", std::nullopt});
@@ -251,17 +272,35 @@ bool EquilibriumContinuer::advance() {
            false);
       return false;
     }
-    auto cand = point_on_step(prob_, s_, y_, t_, ds_);
+    Timings& tm = branch_.timings;
+    std::optional<StepPoint> cand;
+    {
+      ScopedTimer timer(tm.corrector);
+      cand = point_on_step(prob_, s_, y_, t_, ds_);
+    }
     if (!cand || cand->t.dot(t_) < s_.min_tangent_cosine) {
       ds_ *= 0.5;
       continue;
     }
     Spectrum spec1;
-    Point pt = make_point(cand->y, cand->t, cand->iterations, false, &spec1);
-    const Tests t1 = tests_at(cand->y, cand->t, spec1);
+    Point pt;
+    {
+      ScopedTimer timer(tm.spectrum);
+      pt = make_point(cand->y, cand->t, cand->iterations, false, &spec1);
+    }
+    Tests t1;
+    {
+      ScopedTimer timer(tm.tests);
+      t1 = tests_at(cand->y, cand->t, spec1);
+    }
     bool leaves = false;
     const StepPoint p0{.y = y_, .t = t_, .s = 0.0, .iterations = 0};
-    if (!skip_events_ && !handle_events(p0, tests_, spec_, *cand, t1, spec1, leaves)) {
+    bool accepted = true;
+    if (!skip_events_) {
+      ScopedTimer timer(tm.locate);
+      accepted = handle_events(p0, tests_, spec_, *cand, t1, spec1, leaves);
+    }
+    if (!accepted) {
       ds_ *= 0.5;
       continue;
     }

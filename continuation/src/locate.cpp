@@ -24,6 +24,13 @@ LocateResult locate_zero(const EquilibriumProblem& prob, const Settings& s, cons
   StepPoint pa = p0, pb = p1;
   const double tol = s.locate_tolerance * std::max(1.0, p1.y.lpNorm<Eigen::Infinity>());
   int side = 0;  // Illinois: which end was retained last
+  if (tau0 == 0.0 || tau1 == 0.0) {  // a step landed exactly on the zero
+    res.point = tau0 == 0.0 ? p0 : p1;
+    res.bracket_s = {res.point.s, res.point.s};
+    res.bracket_p = {res.point.y[n], res.point.y[n]};
+    res.converged = true;
+    return res;
+  }
   for (res.iterations = 1; res.iterations <= s.max_locate_iterations; ++res.iterations) {
     if (std::abs(b - a) <= tol) {
       res.converged = true;

@@ -55,6 +55,14 @@ struct SpecialPoint {
   std::string note;       ///< free text: why the run ended here, location caveats, etc.
 };
 
+/// Wall-clock seconds spent in each part of a branch computation (for benchmarks and logs).
+struct Timings {
+  double corrector = 0.0;  ///< predictor–corrector Newton steps, tangents included
+  double spectrum = 0.0;   ///< eigenvalues at every point
+  double tests = 0.0;      ///< test functions (BP determinant sign)
+  double locate = 0.0;     ///< location of special points (and l1, branch-switching data)
+};
+
 /// An equilibrium branch: its table of points, in arclength order, and its special points.
 struct Branch {
   int id = 0;
@@ -65,6 +73,7 @@ struct Branch {
   std::vector<SpecialPoint> special;
   bool complete = true;            ///< false: the run stopped early (see stop_reason)
   std::string stop_reason;
+  Timings timings;
 
   std::vector<const SpecialPoint*> special_points(PointType type) const;
 };
