@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <fmt/format.h>
 
+#include "aerobif/builtin_hgw.hpp"
 #include "aerobif/input_error.hpp"
 #include "models/expression/expression_model.hpp"
 
@@ -54,9 +55,11 @@ ModelInstance make_model(const CaseSpec& spec) {
   ModelInstance m;
   if (spec.model.builtin.empty()) {
     m = make_user_model(spec);
+  } else if (spec.model.builtin == "hgw") {
+    m = make_hgw_model(spec);
   } else {
     throw InputError(spec.path, "model.builtin",
-                     fmt::format("unknown built-in model '{}' (known: none yet)", spec.model.builtin));
+                     fmt::format("unknown built-in model '{}' (known: hgw)", spec.model.builtin));
   }
   // Case-file parameter values over the model's defaults (user models already have them).
   for (const auto& [name, value] : spec.model.parameters) {

@@ -28,6 +28,8 @@ struct ModelInstance {
   /// Resolved options (built-in models) as (name, TOML value text), for manifest.toml.
   std::vector<std::pair<std::string, std::string>> options;
   std::string default_measure;  ///< what the diagram plots by default
+  /// Optional: named numbers describing a critical eigenvector (e.g. participation by field).
+  std::function<std::vector<std::pair<std::string, double>>(const cont::CVec&)> describe_mode;
 
   int param_index(const std::string& name) const;  ///< −1 if unknown
   int state_index(const std::string& name) const;

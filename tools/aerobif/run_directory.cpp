@@ -188,6 +188,12 @@ void RunDirectory::write_results(const std::vector<cont::Branch>& branches, bool
                         {"im", vec_json(sp.critical_vectors.col(c).imag())}});
         js["critical_vectors"] = std::move(vs);
       }
+      if (model_.describe_mode && sp.critical_vectors.cols() > 0 &&
+          (sp.type == cont::PointType::HB || sp.type == cont::PointType::LP)) {
+        json mode = json::object();
+        for (const auto& [k, v] : model_.describe_mode(sp.critical_vectors.col(0))) mode[k] = v;
+        js["critical_mode"] = std::move(mode);
+      }
       if (sp.switch_tangent.size() > 0) js["switch_tangent"] = vec_json(sp.switch_tangent);
       if (!sp.note.empty()) js["note"] = sp.note;
       specials.push_back(std::move(js));
