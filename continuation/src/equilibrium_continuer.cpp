@@ -164,7 +164,8 @@ bool EquilibriumContinuer::handle_events(const StepPoint& p0, const Tests& t0,
   if (s_.detect.HB && std::abs(dcomplex) > 2 && !at_min_step) return false;  // two pairs: split
   if (s_.detect.HB && dcomplex != 0) {
     const double floor = s_.hopf_omega_tolerance * std::max(spec0.scale, spec1.scale);
-    std::optional<Complex> z0 = crossing_eigenvalue(spec0, spec1, floor);
+    const double re_thr = s_.stability_tolerance * std::max(spec0.scale, spec1.scale);
+    std::optional<Complex> z0 = crossing_eigenvalue(spec0, spec1, floor, re_thr);
     if (!z0) {  // no matched crossing: follow the complex eigenvalue nearest the axis
       double best = std::numeric_limits<double>::infinity();
       for (const Complex& z : spec0.values)

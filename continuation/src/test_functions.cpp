@@ -63,7 +63,7 @@ double HopfTracker::operator()(const Spectrum& s) {
 }
 
 std::optional<Complex> crossing_eigenvalue(const Spectrum& before, const Spectrum& after,
-                                           double omega_floor) {
+                                           double omega_floor, double re_threshold) {
   std::optional<Complex> found;
   double best_re = std::numeric_limits<double>::infinity();
   for (const Complex& z1 : after.values) {
@@ -76,7 +76,7 @@ std::optional<Complex> crossing_eigenvalue(const Spectrum& before, const Spectru
       if (d < dmin) dmin = d, z0 = z;
     }
     if (!std::isfinite(dmin)) continue;
-    if ((z0.real() > 0) != (z1.real() > 0) && std::abs(z1.real()) < best_re) {
+    if ((z0.real() > re_threshold) != (z1.real() > re_threshold) && std::abs(z1.real()) < best_re) {
       best_re = std::abs(z1.real());
       found = z0;
     }

@@ -104,3 +104,36 @@ struct TwoHopf {
 };
 
 }  // namespace testproblems
+
+namespace testproblems {
+/// Linear saddle whose trace crosses zero at p = 0.5 with real eigenvalues of opposite sign:
+/// J = [[p, 1], [2, −0.5]], det = −0.5p − 2 < 0. A neutral saddle (λ1 + λ2 = 0), not a Hopf
+/// point: a bialternate-product test vanishes there, the count of unstable eigenvalues does not
+/// change.
+struct NeutralSaddle {
+  std::vector<std::string> names{"p"};
+  int dim() const { return 2; }
+  const std::vector<std::string>& param_names() const { return names; }
+  void rhs(CVecRef u, CVecRef p, VecRef f) const {
+    f[0] = p[0] * u[0] + u[1];
+    f[1] = 2.0 * u[0] - 0.5 * u[1];
+  }
+};
+
+/// A Hopf pair crossing at p = 0.5 (Re λ = p − 0.5, ω = 2) and a weakly damped pair
+/// (Re λ = −1e-4, ω = 6) that is nearer the axis than the crossing pair just past the crossing:
+/// a test that follows only the eigenvalue nearest the axis misses the Hopf point with large
+/// steps (the AUTO-07p trap of hgw-model.md).
+struct HiddenHopf {
+  std::vector<std::string> names{"p"};
+  int dim() const { return 4; }
+  const std::vector<std::string>& param_names() const { return names; }
+  void rhs(CVecRef u, CVecRef p, VecRef f) const {
+    const double g = p[0] - 0.5, r2 = u[0] * u[0] + u[1] * u[1];
+    f[0] = g * u[0] - 2.0 * u[1] - u[0] * r2;
+    f[1] = 2.0 * u[0] + g * u[1] - u[1] * r2;
+    f[2] = -1e-4 * u[2] - 6.0 * u[3];
+    f[3] = 6.0 * u[2] - 1e-4 * u[3];
+  }
+};
+}  // namespace testproblems

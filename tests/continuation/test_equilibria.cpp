@@ -213,3 +213,29 @@ TEST_CASE("a start where Newton fails and a singular start Jacobian are StartErr
   EquilibriumProblem prob0(wrap(testproblems::Fold{}), params, 0);
   CHECK_THROWS_AS(start_from_guess(prob0, Vec::Constant(1, 0.0), s), StartError);
 }
+
+TEST_CASE("a neutral saddle is not reported as a Hopf point") {
+  Settings s;
+  s.p_min = 0.0;
+  s.p_max = 1.0;
+  Vec params(1);
+  params << 0.0;
+  auto r = run_model(wrap(testproblems::NeutralSaddle{}), params, 0, Vec::Zero(2), s);
+  CHECK(all_of(r, PointType::HB).empty());
+  for (const Point& pt : r.branches[0].points) CHECK(pt.n_unstable == 1);
+}
+
+TEST_CASE("a Hopf crossing hidden behind a weakly damped pair is found at default settings") {
+  Settings s;
+  s.p_min = 0.0;
+  s.p_max = 1.0;
+  s.ds = 0.1;
+  s.ds_max = 0.1;  // steps of 0.1: just past the crossing Re λ = 0.05 ≫ 1e-4
+  Vec params(1);
+  params << 0.0;
+  auto r = run_model(wrap(testproblems::HiddenHopf{}), params, 0, Vec::Zero(4), s);
+  auto hbs = all_of(r, PointType::HB);
+  REQUIRE(hbs.size() == 1);
+  CHECK(hbs[0]->point.p == doctest::Approx(0.5).epsilon(1e-8));
+  CHECK(hbs[0]->omega == doctest::Approx(2.0).epsilon(1e-8));
+}

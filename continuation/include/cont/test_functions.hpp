@@ -42,9 +42,11 @@ class HopfTracker {
   Complex lambda_;
 };
 
-/// The eigenvalue (Im > 0) that crossed the imaginary axis between two spectra, matched by
-/// nearest neighbour; nullopt when no such crossing is found.
+/// The eigenvalue (Im > omega_floor) that crossed the imaginary axis between two spectra,
+/// matched by nearest neighbour; an eigenvalue counts as unstable when Re λ > re_threshold (the
+/// stability tolerance), so neutral modes whose real part is round-off never "cross". nullopt
+/// when no such crossing is found.
 std::optional<Complex> crossing_eigenvalue(const Spectrum& before, const Spectrum& after,
-                                           double omega_floor);
+                                           double omega_floor, double re_threshold);
 
 }  // namespace cont
