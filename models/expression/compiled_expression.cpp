@@ -1,3 +1,4 @@
+// CompiledExpression: one expression, its value tape and its gradient tape.
 #include "models/expression/compiled_expression.hpp"
 
 #include <stdexcept>

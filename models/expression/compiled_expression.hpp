@@ -33,6 +33,7 @@ class CompiledExpression {
   /// Exact (symbolic) gradient: grad[i] = ∂/∂variable i at `values`.
   void gradient(std::span<const double> values, std::span<double> grad) const;
 
+  /// Variable names, in the order of `values`.
   const std::vector<std::string>& variables() const { return variables_; }
   /// The simplified expression, fully parenthesised (e.g. "x*1 + 0" -> "x").
   const std::string& simplified() const { return simplified_; }

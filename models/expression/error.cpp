@@ -1,3 +1,4 @@
+// ExpressionError: message assembly.
 #include "models/expression/error.hpp"
 
 #include <utility>

@@ -1,3 +1,4 @@
+// ExpressionModel: validation of the definition, compilation of the tapes, evaluation.
 #include "models/expression/expression_model.hpp"
 
 #include <stdexcept>

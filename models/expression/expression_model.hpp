@@ -49,7 +49,9 @@ class ExpressionModel {
 
   /// n, the number of states.
   int dim() const { return static_cast<int>(states_.size()); }
+  /// State names, in the order of x.
   const std::vector<std::string>& state_names() const { return states_; }
+  /// Parameter names, in the order of p.
   const std::vector<std::string>& param_names() const { return params_; }
   /// The parameter values given with the definition, in param_names() order.
   Eigen::VectorXd default_params() const { return defaults_; }

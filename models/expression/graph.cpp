@@ -1,3 +1,4 @@
+// Expression DAG: interning, simplification rules and differentiation rules (see graph.hpp).
 #include "models/expression/graph.hpp"
 
 #include <bit>

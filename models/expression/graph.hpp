@@ -58,6 +58,7 @@ class ExprGraph {
   /// op(a, b) with simplification; `op` must have arity 2.
   NodeId binary(Op op, NodeId a, NodeId b);
 
+  /// Shorthands for binary(Op::Add, a, b), ... and unary(Op::Neg, a).
   NodeId add(NodeId a, NodeId b) { return binary(Op::Add, a, b); }
   NodeId sub(NodeId a, NodeId b) { return binary(Op::Sub, a, b); }
   NodeId mul(NodeId a, NodeId b) { return binary(Op::Mul, a, b); }
@@ -67,8 +68,11 @@ class ExprGraph {
   /// ∂node/∂(variable `var`), symbolic; memoised, so repeated calls share all work.
   NodeId derivative(NodeId node, int var);
 
+  /// The node with id `id` (valid until the next node is created).
   const Node& node(NodeId id) const { return nodes_[static_cast<std::size_t>(id)]; }
+  /// True when `id` is the constant v (compared with ==, so 0.0 and -0.0 both match 0).
   bool is_constant(NodeId id, double v) const;
+  /// Number of nodes; ids are 0..size()-1.
   int size() const { return static_cast<int>(nodes_.size()); }
 
   /// Fully parenthesised infix text (for tests and diagnostics); variables named by `names`

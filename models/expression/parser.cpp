@@ -1,3 +1,4 @@
+// Lexer and recursive-descent parser of the expression grammar (see parser.hpp).
 #include "models/expression/parser.hpp"
 
 #include <array>

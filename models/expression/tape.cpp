@@ -1,3 +1,4 @@
+// Tape compiler (reachability, constant slots, linear-scan slot reuse) and the evaluation loop.
 #include "models/expression/tape.hpp"
 
 #include <cmath>

@@ -40,9 +40,12 @@ class Tape {
   /// PowInt (repeated multiplication: exact sign for negative bases, cheaper than pow).
   Tape(const ExprGraph& graph, std::span<const NodeId> outputs, int num_inputs);
 
+  /// Inputs occupy slots [0, num_inputs()).
   int num_inputs() const { return num_inputs_; }
   int num_outputs() const { return static_cast<int>(outputs_.size()); }
+  /// Size of the workspace: inputs + constants + temporaries (after slot reuse).
   int num_slots() const { return num_slots_; }
+  /// The program, in execution order.
   const std::vector<Instruction>& code() const { return code_; }
   /// Slot holding output i after run().
   int output_slot(int i) const { return outputs_[static_cast<std::size_t>(i)]; }
