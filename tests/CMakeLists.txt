@@ -35,3 +35,7 @@ if(TARGET test_tools)
                              AEROBIF_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   target_link_libraries(test_tools PRIVATE nlohmann_json::nlohmann_json)
 endif()
+
+add_test(NAME "names: test cases are filter-safe"
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_test_names.sh ${PROJECT_SOURCE_DIR})
+set_tests_properties("names: test cases are filter-safe" PROPERTIES LABELS deps)

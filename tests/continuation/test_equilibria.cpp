@@ -48,7 +48,7 @@ TEST_CASE("fold of -p - x^2 is located at p = 0 and stability flips there") {
   CHECK(eps[0]->point.u[0] == doctest::Approx(1.0).epsilon(1e-8));
 }
 
-TEST_CASE("transcritical branch point at (0, 0) with switching onto x = p") {
+TEST_CASE("transcritical branch point at (0 - 0) with switching onto x = p") {
   Settings s;
   s.p_min = -1.0;
   s.p_max = 1.0;
@@ -129,7 +129,7 @@ TEST_CASE("Hopf normal form: HB at mu0 with omega and l1 = 2 sigma / omega") {
   }
 }
 
-TEST_CASE("Brusselator: Hopf at b = 1 + a^2 with omega = a; exact derivatives give l1") {
+TEST_CASE("Brusselator: Hopf at b = 1 + a^2 with omega = a - exact derivatives give l1") {
   for (double a : {1.0, 2.0}) {
     CAPTURE(a);
     Settings s;

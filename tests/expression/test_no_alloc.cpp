@@ -28,7 +28,7 @@ void operator delete[](void* p) noexcept { std::free(p); }
 void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
 
-TEST_CASE("rhs, jacobian, param_derivative, B and C do not allocate" * doctest::test_suite("expression")) {
+TEST_CASE("rhs - jacobian - param_derivative - B and C do not allocate" * doctest::test_suite("expression")) {
   const long at_start = g_news.load();
   const models::ExpressionModel m = expr_test::all_functions();
   REQUIRE(g_news.load() > at_start);  // the counter sees allocations (construction allocates)

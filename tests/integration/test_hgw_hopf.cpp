@@ -46,7 +46,7 @@ models::hgw::Options modes(int n, std::string aero = "quasi_steady_theodorsen") 
 }
 }  // namespace
 
-TEST_CASE("row 7-8: relative_wind, zeta = 0, alpha0 = 0: Hopf 16.98519 m/s, omega 4.54438, l1 -6.28e-3") {
+TEST_CASE("row 7-8: relative_wind - zeta = 0 - alpha0 = 0: Hopf 16.98519 m/s - omega 4.54438 - l1 -6.28e-3") {
   const Hopf h = first_hopf(modes(2, "relative_wind"), {{"zeta", 0.0}}, 6.096, 24.384);
   CHECK(h.V == doctest::Approx(16.98519).epsilon(5e-7));
   CHECK(h.omega == doctest::Approx(4.54438).epsilon(5e-6));
@@ -65,14 +65,14 @@ TEST_CASE("row 9a: relative_wind with CD0 = 0 gives the closed-form pure-torsion
   CHECK(h.omega == doctest::Approx(wF).epsilon(1e-8));
 }
 
-TEST_CASE("row 16: default aero, zeta = 0: Hopf 16.45910 m/s, omega 4.59796, l1 -2.05e-2") {
+TEST_CASE("row 16: default aero - zeta = 0: Hopf 16.45910 m/s - omega 4.59796 - l1 -2.05e-2") {
   const Hopf h = first_hopf(modes(2), {{"zeta", 0.0}}, 6.096, 24.384);
   CHECK(h.V == doctest::Approx(16.45910).epsilon(5e-7));
   CHECK(h.omega == doctest::Approx(4.59796).epsilon(5e-6));
   CHECK(h.l1 == doctest::Approx(-2.05e-2).epsilon(5e-3));
 }
 
-TEST_CASE("row 17: default aero, zeta = 0.003 (the paper's case files): Hopf 18.18503 m/s") {
+TEST_CASE("row 17: default aero - zeta = 0.003 (the paper's case files): Hopf 18.18503 m/s") {
   const Hopf h = first_hopf(modes(2), {{"zeta", 0.003}}, 6.096, 24.384);
   CHECK(h.V == doctest::Approx(18.18503).epsilon(5e-7));
   CHECK(h.omega == doctest::Approx(4.42662).epsilon(5e-6));
@@ -80,7 +80,7 @@ TEST_CASE("row 17: default aero, zeta = 0.003 (the paper's case files): Hopf 18.
   CHECK(h.count == 1);
 }
 
-TEST_CASE("row 18: alpha0 = 2.8 deg, zeta = 0.003: criticality depends on the mode count") {
+TEST_CASE("row 18: alpha0 = 2.8 deg - zeta = 0.003: criticality depends on the mode count") {
   const Hopf h2 = first_hopf(modes(2), {{"zeta", 0.003}, {"alpha0_deg", 2.8}}, 6.096, 24.384);
   CHECK(h2.V / 0.3048 == doctest::Approx(55.03).epsilon(1e-4));
   CHECK(h2.l1 > 0);

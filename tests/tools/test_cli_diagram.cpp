@@ -27,7 +27,7 @@ at        = [2.5]
 )";
 }  // namespace
 
-TEST_CASE("diagram on the Brusselator: diagram.json, CSVs, manifest and plot") {
+TEST_CASE("diagram on the Brusselator: diagram.json - CSVs - manifest and plot") {
   Scratch s("bru");
   s.write("bru.toml", kBrusselator);
   const auto r = s.run("diagram bru.toml --out run --quiet");
@@ -112,7 +112,7 @@ TEST_CASE("--set overrides a model parameter and a dotted setting") {
   CHECK(found);
 }
 
-TEST_CASE("a branch that ends early keeps its points: exit code 3, status partial") {
+TEST_CASE("a branch that ends early keeps its points: exit code 3 - status partial") {
   // x = sqrt(0.5 − b) ends at b = 0.5 where f stops being defined: the corrector fails and the
   // step shrinks below ds_min.
   Scratch s("partial");
