@@ -17,6 +17,7 @@ find_package(doctest REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(tomlplusplus REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
+find_package(SUNDIALS 6 REQUIRED)
 
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 
