@@ -44,7 +44,7 @@ TEST_CASE("clamped_free_root solves cos(l)cosh(l) = -1 with the spec's values") 
   }
 }
 
-TEST_CASE("clamped_free_mode: clamped root, free tip, |tip| = 2, orthonormal, derivatives consistent") {
+TEST_CASE("clamped_free_mode: clamped root - free tip - |tip| = 2 - orthonormal - derivatives consistent") {
   // Boundary conditions X(0) = X'(0) = 0, X''(1) = X'''(1) = 0 to round-off relative to λ^k,
   // also for high modes where the naive cosh − σ sinh form loses all digits.
   for (int i : {1, 2, 3, 8, 20}) {
@@ -90,7 +90,7 @@ TEST_CASE("axial integrals A_jk(xi) match direct integration") {
   CHECK(B.A[(g * nb + j) * nb + k] == doctest::Approx(B.A[(g * nb + k) * nb + j]).epsilon(1e-15));
 }
 
-TEST_CASE("torsion modes: sin((2i-1) pi xi / 2), zero at the root, free (zero slope) at the tip") {
+TEST_CASE("torsion modes: sin((2i-1) pi xi / 2) - zero at the root - free (zero slope) at the tip") {
   for (int i = 1; i <= 5; ++i) {
     CHECK(torsion_mode(i, 0.0) == doctest::Approx(0.0));
     CHECK(std::abs(torsion_mode(i, 1.0, 1)) < 1e-12 * i);
@@ -98,7 +98,7 @@ TEST_CASE("torsion modes: sin((2i-1) pi xi / 2), zero at the root, free (zero sl
   }
 }
 
-TEST_CASE("isa_density: sea level 1.225, 2 km 1.00649, troposphere only") {
+TEST_CASE("isa_density: sea level 1.225 - 2 km 1.00649 - troposphere only") {
   // Reference values: ICAO standard atmosphere tables (ρ(2000 m) = 1.0066 kg/m³ to 4 digits).
   CHECK(isa_density(0.0) == doctest::Approx(1.225).epsilon(1e-15));
   CHECK(isa_density(2000.0) == doctest::Approx(1.00649).epsilon(1e-5));

@@ -149,7 +149,7 @@ TEST_CASE("D_eta = D_zeta: strain energy reduces to the invariant form of an ine
   CHECK(m.strain_energy(x, p) == doctest::Approx(U).epsilon(1e-12));
 }
 
-TEST_CASE("equations are equivariant under (v, phi) -> (-v, -phi) at alpha0 = 0, all aero variants") {
+TEST_CASE("equations are equivariant under the reflection (v phi) -> (-v -phi) at alpha0 = 0 for all aero variants") {
   // At α0 = 0 with odd C_L and even C_D the wing has the up–down/nose-up–nose-down reflection
   // symmetry: f(Sx) = S f(x), S = diag(−1 on v and φ blocks, +1 on w), for q and q̇ alike.
   for (const char* aero : {"quasi_steady_theodorsen", "relative_wind", "qs0"}) {

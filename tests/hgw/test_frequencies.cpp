@@ -69,7 +69,7 @@ TEST_CASE("row 1: HGW 100 ft uncoupled first bending / torsion = 0.510 / 4.84 ra
   CHECK(matches(u.tors, 4.84, 2));
 }
 
-TEST_CASE("row 2: HGW 100 ft coupled in-vacuo out-of-plane/torsion frequencies 0.509, 3.17, 5.30 rad/s") {
+TEST_CASE("row 2: HGW 100 ft coupled in-vacuo out-of-plane/torsion frequencies 0.509 / 3.17 / 5.30 rad/s") {
   HgwModel m(Options{});
   const Split s = split_modes(m, m.default_params());
   REQUIRE(s.vphi.size() >= 3);
@@ -78,7 +78,7 @@ TEST_CASE("row 2: HGW 100 ft coupled in-vacuo out-of-plane/torsion frequencies 0
   CHECK(matches(s.vphi[2], 5.30, 2));
 }
 
-TEST_CASE("row 3: HGW 100 ft first in-plane frequency = 0.510 sqrt(beta_eta) (6.12 at 144, 1.02 at 4)") {
+TEST_CASE("row 3: HGW 100 ft first in-plane frequency = 0.510 sqrt(beta_eta) (6.12 at 144 and 1.02 at 4)") {
   HgwModel m(Options{});
   Eigen::VectorXd p = m.default_params();
   const double w1 = split_modes(m, p).w[0];
@@ -89,7 +89,7 @@ TEST_CASE("row 3: HGW 100 ft first in-plane frequency = 0.510 sqrt(beta_eta) (6.
   CHECK(matches(split_modes(m, p).w[0], 1.02, 2));
 }
 
-TEST_CASE("row 4: HGW 20 ft uncoupled bending / torsion = 12.75 / 24.2 rad/s; coupled 12.4, 26.8") {
+TEST_CASE("row 4: HGW 20 ft uncoupled bending / torsion = 12.75 / 24.2 rad/s - coupled 12.4 / 26.8") {
   const Uncoupled u = uncoupled("hgw20");
   // Spec erratum: the exact value is 12.7447 (= 3.51602 × 134.701 / 37.1612, the closed form,
   // reproduced to 1e-12), which rounds to 12.74; the Spec's "12.75" is a double rounding
@@ -104,7 +104,7 @@ TEST_CASE("row 4: HGW 20 ft uncoupled bending / torsion = 12.75 / 24.2 rad/s; co
   CHECK(matches(s.vphi[1], 26.8, 1));
 }
 
-TEST_CASE("row 5: Goland wing uncoupled bending / torsion = 49.5 / 87.1 rad/s; coupled 48.2, 95.7") {
+TEST_CASE("row 5: Goland wing uncoupled bending / torsion = 49.5 / 87.1 rad/s - coupled 48.2 / 95.7") {
   const Uncoupled u = uncoupled("goland");
   CHECK(matches(u.bend, 49.5, 1));
   CHECK(matches(u.tors, 87.1, 1));
