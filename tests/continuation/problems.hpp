@@ -137,3 +137,46 @@ struct HiddenHopf {
   }
 };
 }  // namespace testproblems
+
+namespace testproblems {
+/// Bautin-type normal form: r' = r(μ + r² − r⁴), θ' = ω. Subcritical Hopf at μ = 0; the cycles
+/// μ = r⁴ − r² fold (LPC) at r² = 1/2, μ = −1/4, where they become stable.
+struct Bautin {
+  double omega = 1.5;
+  std::vector<std::string> names{"mu"};
+  int dim() const { return 2; }
+  const std::vector<std::string>& param_names() const { return names; }
+  void rhs(CVecRef u, CVecRef p, VecRef f) const {
+    const double x = u[0], y = u[1], r2 = x * x + y * y, g = p[0] + r2 - r2 * r2;
+    f[0] = g * x - omega * y;
+    f[1] = omega * x + g * y;
+  }
+};
+
+/// A fixed cycle (x, y) on the unit circle (radial rate 1 − r²) with transverse dynamics (a, b)
+/// that rotate by half a turn per period: the monodromy there is −e^{diag(λ1, λ2)T}, so with
+/// λ1 = p − 0.3 a multiplier crosses −1 at p = 0.3 exactly (period doubling). With mode
+/// "torus" the transverse pair instead rotates at α: multipliers e^{(p − 0.3 ± iα)T}, a torus
+/// (NS) point at p = 0.3.
+struct TransverseCycle {
+  bool torus = false;
+  double omega = 2.0, alpha = 1.3;
+  std::vector<std::string> names{"p"};
+  int dim() const { return 4; }
+  const std::vector<std::string>& param_names() const { return names; }
+  void rhs(CVecRef u, CVecRef p, VecRef f) const {
+    const double x = u[0], y = u[1], a = u[2], b = u[3], r2 = x * x + y * y, r = std::sqrt(r2);
+    f[0] = (1 - r2) * x - omega * y;
+    f[1] = omega * x + (1 - r2) * y;
+    const double l1 = p[0] - 0.3, l2 = -1.0;
+    if (torus) {
+      f[2] = l1 * a - alpha * b;
+      f[3] = alpha * a + l1 * b;
+      return;
+    }
+    const double c = x / r, s = y / r, avg = 0.5 * (l1 + l2), dif = 0.5 * (l1 - l2);
+    f[2] = -0.5 * omega * b + (avg + dif * c) * a + dif * s * b;
+    f[3] = 0.5 * omega * a + dif * s * a + (avg - dif * c) * b;
+  }
+};
+}  // namespace testproblems

@@ -1,0 +1,91 @@
+// Pseudo-arclength continuation of a branch of periodic orbits, from a Hopf point or from a
+// saved orbit, with Floquet stability, adaptive mesh and the special points of cycles:
+// fold LPC (a multiplier at +1 with dp/ds = 0), period doubling PD (−1), torus NS (a complex pair
+// on the unit circle), branch point BP (+1 without a fold).
+#pragma once
+#include <functional>
+#include <map>
+#include <optional>
+
+#include "cont/po/periodic_branch.hpp"
+#include "cont/po/periodic_problem.hpp"
+
+namespace cont::po {
+
+struct PeriodicSettings {
+  int ntst = 40;            ///< mesh intervals [NTST]
+  int ncol = 4;             ///< Gauss points per interval [NCOL]
+  double ds = 0.01;         ///< first step [DS] (in the (u, T, p) arclength norm)
+  double ds_min = 1e-8;     ///< [DSMIN]
+  double ds_max = 0.5;      ///< [DSMAX]
+  int max_points = 200;     ///< [NMX]
+  double p_min = -std::numeric_limits<double>::infinity();  ///< [RL0]
+  double p_max = std::numeric_limits<double>::infinity();   ///< [RL1]
+  CorrectorSettings corrector;
+  int adapt_every = 3;      ///< re-mesh every this many steps [IAD]; 0 = never
+  /// A non-trivial multiplier is unstable when |μ| > 1 + floquet_tolerance.
+  double floquet_tolerance = 1e-6;
+  /// Special points: the bracket in arclength shrinks to locate_tolerance·max(1, |y|∞).
+  double locate_tolerance = 1e-10;
+  int max_locate_iterations = 50;
+  /// Stop when the period exceeds this multiple of the starting period (homoclinic approach).
+  double period_limit_factor = 25.0;
+  double min_tangent_cosine = 0.5;
+  bool detect = true;       ///< LPC / PD / NS / BP detection [ISP]
+};
+
+/// Where a periodic branch starts: an orbit (possibly constant, at a Hopf point), its tangent,
+/// and the phase reference for the first step.
+struct PeriodicStart {
+  Orbit orbit;
+  Orbit tangent;
+  Orbit reference;
+  std::string from;
+  std::string start_label;  ///< label given to row 0 (the HB it starts from)
+  PointType start_type = PointType::HB;
+};
+
+/// The constant orbit at a Hopf point (u_H, p_H) with period 2π/ω and the tangent
+/// Re(q e^{2πit}) (normalised) into the family of small cycles (AUTO's start from an HB label).
+PeriodicStart start_from_hopf(const PeriodicProblem& prob, const Vec& u, double p, double omega,
+                              const CVec& q, const PeriodicSettings& s, const std::string& label);
+
+class PeriodicContinuer {
+ public:
+  PeriodicContinuer(const PeriodicProblem& prob, const PeriodicSettings& s, Labeler& labels,
+                    PeriodicStart start, int branch_id);
+  bool advance();
+  void stop(const std::string& reason, bool complete);
+  const PeriodicBranch& branch() const { return branch_; }
+  PeriodicBranch take_branch() && { return std::move(branch_); }
+
+ private:
+  struct Candidate {
+    Orbit orbit, tangent;
+    FloquetResult floquet;
+    int iterations = 0;
+    double s = 0.0;
+  };
+  std::optional<Candidate> point_on_step(const Orbit& o0, const Orbit& t0, const Orbit& ref,
+                                         double step) const;
+  PeriodicPoint make_point(const Candidate& c) const;
+  void handle_events(const Candidate& c0, const Candidate& c1, const Orbit& ref, bool& leaves);
+  void add_special(PointType type, const Candidate& at, Interval bracket, bool converged,
+                   Complex mu, const std::string& note);
+  void add_end(const std::string& note);
+
+  const PeriodicProblem& prob_;
+  PeriodicSettings s_;
+  Labeler& labels_;
+  PeriodicBranch branch_;
+  Candidate cur_;
+  Orbit reference_;
+  double ds_;
+  double arclength_ = 0.0;
+  double period_limit_;
+  int steps_ = 0;
+  int first_step_tries_ = 0;
+  bool finished_ = false;
+};
+
+}  // namespace cont::po

@@ -1,0 +1,314 @@
+#include "cont/po/periodic_continuer.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <fmt/format.h>
+
+#include "cont/illinois.hpp"
+#include "cont/po/mesh_adapt.hpp"
+
+namespace cont::po {
+namespace {
+double since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+/// Nearest non-trivial multiplier of `f` to z.
+int nearest(const FloquetResult& f, Complex z) {
+  int best = -1;
+  double d = std::numeric_limits<double>::infinity();
+  for (int i = 0; i < f.multipliers.size(); ++i) {
+    if (i == f.trivial) continue;
+    const double e = std::abs(f.multipliers[i] - z);
+    if (e < d) d = e, best = i;
+  }
+  return best;
+}
+}  // namespace
+
+PeriodicStart start_from_hopf(const PeriodicProblem& prob, const Vec& u, double p, double omega,
+                              const CVec& q, const PeriodicSettings& s, const std::string& label) {
+  PeriodicStart st;
+  Orbit& o = st.orbit;
+  o.mesh = uniform_mesh(s.ntst);
+  o.m = s.ncol;
+  o.U = u.replicate(1, s.ntst * s.ncol + 1);
+  o.T = 2.0 * M_PI / omega;
+  o.p = p;
+  Orbit& t = st.tangent;
+  t = o;
+  for (int c = 0; c < o.nodes(); ++c) {
+    const int j = std::min(c / o.m, s.ntst - 1);
+    const double tt = o.mesh[j] + (c - j * o.m) * o.h(j) / o.m;
+    t.U.col(c) = q.real() * std::cos(2 * M_PI * tt) - q.imag() * std::sin(2 * M_PI * tt);
+  }
+  t.T = 0.0;
+  t.p = 0.0;
+  const double nrm = std::sqrt(prob.norm2(t));
+  t.U /= nrm;
+  st.reference = t;  // the constant orbit has no derivative: fix the phase against the tangent
+  st.from = label;
+  st.start_label = label;
+  st.start_type = PointType::HB;
+  return st;
+}
+
+PeriodicContinuer::PeriodicContinuer(const PeriodicProblem& prob, const PeriodicSettings& s,
+                                     Labeler& labels, PeriodicStart start, int branch_id)
+    : prob_(prob), s_(s), labels_(labels), ds_(std::clamp(std::abs(s.ds), s.ds_min, s.ds_max)) {
+  branch_.id = branch_id;
+  branch_.from = start.from;
+  branch_.free_param = prob.free();
+  cur_.orbit = std::move(start.orbit);
+  cur_.tangent = std::move(start.tangent);
+  reference_ = std::move(start.reference);
+  period_limit_ = s_.period_limit_factor * cur_.orbit.T;
+  // Multipliers of the starting orbit (at a Hopf point: e^{λT} of the equilibrium).
+  Orbit unused;
+  prob_.tangent_and_floquet(cur_.orbit, reference_, cur_.tangent, unused, cur_.floquet);
+  PeriodicPoint first = make_point(cur_);
+  first.label = start.start_label;
+  first.type = start.start_type;
+  branch_.points.push_back(std::move(first));
+}
+
+PeriodicPoint PeriodicContinuer::make_point(const Candidate& c) const {
+  PeriodicPoint pt;
+  pt.orbit = c.orbit;
+  pt.floquet = c.floquet;
+  pt.n_unstable = c.floquet.ok ? count_unstable_multipliers(c.floquet, s_.floquet_tolerance) : 0;
+  pt.stable = c.floquet.ok && pt.n_unstable == 0;
+  pt.newton_iterations = c.iterations;
+  pt.arclength = arclength_;
+  return pt;
+}
+
+std::optional<PeriodicContinuer::Candidate> PeriodicContinuer::point_on_step(const Orbit& o0,
+                                                                            const Orbit& t0,
+                                                                            const Orbit& ref,
+                                                                            double step) const {
+  const Orbit pred = axpy(o0, step, t0);
+  Candidate c;
+  c.orbit = pred;
+  const CorrectorResult r = prob_.correct(c.orbit, ref, pred, t0, s_.corrector);
+  if (!r.converged) return std::nullopt;
+  if (!prob_.tangent_and_floquet(c.orbit, c.orbit, t0, c.tangent, c.floquet)) return std::nullopt;
+  c.iterations = r.iterations;
+  c.s = step;
+  return c;
+}
+
+void PeriodicContinuer::add_special(PointType type, const Candidate& at, Interval bracket,
+                                    bool converged, Complex mu, const std::string& note) {
+  PeriodicSpecialPoint sp;
+  sp.type = type;
+  const auto [label, ordinal] = labels_.next(type);
+  sp.label = label;
+  sp.ordinal = ordinal;
+  sp.point = make_point(at);
+  sp.point.arclength = arclength_ + std::sqrt(prob_.norm2(axpy(at.orbit, -1.0, cur_.orbit)));
+  sp.point.label = label;
+  sp.point.type = type;
+  sp.bracket = bracket;
+  sp.located = converged ? Located::converged : Located::guess;
+  sp.multiplier = mu;
+  sp.note = note;
+  sp.row = branch_.points.size();
+  branch_.points.push_back(sp.point);
+  branch_.special.push_back(std::move(sp));
+}
+
+void PeriodicContinuer::add_end(const std::string& note) {
+  PeriodicPoint& last = branch_.points.back();
+  if (!last.label.empty() && last.type == PointType::EP) return;
+  if (!last.label.empty()) branch_.points.push_back(last);
+  PeriodicSpecialPoint sp;
+  sp.type = PointType::EP;
+  const auto [label, ordinal] = labels_.next(PointType::EP);
+  sp.label = label;
+  sp.ordinal = ordinal;
+  branch_.points.back().label = label;
+  branch_.points.back().type = PointType::EP;
+  sp.point = branch_.points.back();
+  sp.row = branch_.points.size() - 1;
+  sp.bracket = {sp.point.orbit.p, sp.point.orbit.p};
+  sp.note = note;
+  branch_.special.push_back(std::move(sp));
+}
+
+void PeriodicContinuer::stop(const std::string& reason, bool complete) {
+  if (finished_) return;
+  add_end(reason);
+  branch_.complete = complete;
+  branch_.stop_reason = reason;
+  finished_ = true;
+}
+
+void PeriodicContinuer::handle_events(const Candidate& c0, const Candidate& c1, const Orbit& ref,
+                                      bool& leaves) {
+  struct Found {
+    PointType type;
+    Candidate at;
+    Interval bracket;
+    bool converged;
+    Complex mu;
+    std::string note;
+  };
+  std::vector<Found> found;
+  const double tol = s_.locate_tolerance *
+                     std::max(1.0, c1.orbit.U.lpNorm<Eigen::Infinity>() + std::abs(c1.orbit.T) + std::abs(c1.orbit.p));
+  auto locate = [&](auto&& tau, double f0, double f1) {
+    std::optional<Candidate> last;
+    std::map<double, Candidate> cache;
+    auto f = [&](double s) -> std::optional<double> {
+      auto c = point_on_step(c0.orbit, c0.tangent, ref, s);
+      if (!c) return std::nullopt;
+      const double v = tau(*c);
+      cache[s] = *c;
+      return v;
+    };
+    const IllinoisResult r = illinois(f, c1.s, f0, f1, tol, s_.max_locate_iterations);
+    Candidate at = r.s == 0.0 ? c0 : r.s == c1.s ? c1 : cache.count(r.s) ? cache[r.s] : c1;
+    auto p_of = [&](double s) { return s == 0.0 ? c0.orbit.p : cache.count(s) ? cache[s].orbit.p : c1.orbit.p; };
+    Interval br{std::min(p_of(r.lo), p_of(r.hi)), std::max(p_of(r.lo), p_of(r.hi))};
+    return std::make_tuple(at, br, r.converged);
+  };
+
+  bool lpc = false;
+  if ((c0.tangent.p > 0) != (c1.tangent.p > 0)) {
+    auto [at, br, ok] = locate([](const Candidate& c) { return c.tangent.p; }, c0.tangent.p, c1.tangent.p);
+    const int k = nearest(at.floquet, 1.0);
+    found.push_back({PointType::LPC, at, br, ok, k >= 0 ? at.floquet.multipliers[k] : Complex(1.0), ""});
+    lpc = true;
+  }
+  const double ftol = s_.floquet_tolerance;
+  if (c0.floquet.ok && c1.floquet.ok) {
+    const int n0 = count_unstable_multipliers(c0.floquet, ftol), n1 = count_unstable_multipliers(c1.floquet, ftol);
+    if (n0 != n1) {
+      // The multiplier that crossed the unit circle, matched by nearest neighbour.
+      int best = -1;
+      double closest = std::numeric_limits<double>::infinity();
+      Complex mu0{};
+      for (int i = 0; i < c1.floquet.multipliers.size(); ++i) {
+        if (i == c1.floquet.trivial) continue;
+        const Complex z1 = c1.floquet.multipliers[i];
+        const int k = nearest(c0.floquet, z1);
+        if (k < 0) continue;
+        const Complex z0 = c0.floquet.multipliers[k];
+        if ((std::abs(z0) > 1 + ftol) != (std::abs(z1) > 1 + ftol) && std::abs(std::abs(z1) - 1) < closest) {
+          closest = std::abs(std::abs(z1) - 1), best = i, mu0 = z0;
+        }
+      }
+      if (best >= 0) {
+        const Complex z1 = c1.floquet.multipliers[best];
+        const bool real = std::abs(z1.imag()) <= 1e-6 * std::abs(z1) && std::abs(mu0.imag()) <= 1e-6 * std::abs(mu0);
+        PointType type = PointType::NS;
+        if (real) type = z1.real() < 0 ? PointType::PD : PointType::BP;
+        if (!(type == PointType::BP && lpc)) {
+          Complex track = mu0;
+          auto tau = [&](const Candidate& c) {
+            const int k = nearest(c.floquet, track);
+            if (k < 0) return 0.0;
+            track = c.floquet.multipliers[k];
+            return std::abs(track) - 1.0;
+          };
+          double f0 = std::abs(mu0) - 1.0, f1 = std::abs(z1) - 1.0;
+          // Within the Floquet tolerance of the circle counts as on it: a step that landed on
+          // the crossing has found the point.
+          if ((f0 > 0) == (f1 > 0)) {
+            if (std::abs(f0) <= ftol) f0 = 0.0;
+            else if (std::abs(f1) <= ftol) f1 = 0.0;
+          }
+          if (f0 == 0.0 || f1 == 0.0 || (f0 > 0) != (f1 > 0)) {
+            auto [at, br, ok] = locate(tau, f0, f1);
+            found.push_back({type, at, br, ok, track, ""});
+          }
+        }
+      }
+    }
+  }
+  leaves = c1.orbit.p > s_.p_max || c1.orbit.p < s_.p_min;
+  std::optional<Found> end;
+  if (leaves) {
+    const double bound = c1.orbit.p > s_.p_max ? s_.p_max : s_.p_min;
+    auto [at, br, ok] = locate([&](const Candidate& c) { return c.orbit.p - bound; },
+                               c0.orbit.p - bound, c1.orbit.p - bound);
+    end = Found{PointType::EP, at, br, ok, Complex(), "left the parameter range"};
+    std::erase_if(found, [&](const Found& f) { return f.at.s > end->at.s; });
+  }
+  std::sort(found.begin(), found.end(), [](const Found& a, const Found& b) { return a.at.s < b.at.s; });
+  for (const Found& f : found) add_special(f.type, f.at, f.bracket, f.converged, f.mu, f.note);
+  if (end) {
+    add_special(PointType::EP, end->at, end->bracket, end->converged, Complex(), end->note);
+    branch_.stop_reason = end->note;
+  }
+}
+
+bool PeriodicContinuer::advance() {
+  if (finished_) return false;
+  Timings& tm = branch_.timings;
+  while (true) {
+    if (ds_ < s_.ds_min * (1.0 - 1e-12)) {
+      // From a Hopf point, try the other side of the family before giving up.
+      if (branch_.points.size() == 1 && first_step_tries_ == 0) {
+        ++first_step_tries_;
+        cur_.tangent.U = -cur_.tangent.U;
+        cur_.tangent.T = -cur_.tangent.T;
+        cur_.tangent.p = -cur_.tangent.p;
+        ds_ = 0.1 * std::clamp(std::abs(s_.ds), s_.ds_min, s_.ds_max);
+        continue;
+      }
+      stop(fmt::format("step size fell below ds_min = {:g} at p = {:.10g}", s_.ds_min, cur_.orbit.p), false);
+      return false;
+    }
+    const auto t0 = std::chrono::steady_clock::now();
+    auto cand = point_on_step(cur_.orbit, cur_.tangent, reference_, ds_);
+    tm.corrector += since(t0);
+    if (!cand || prob_.dot(cand->tangent, cur_.tangent) < s_.min_tangent_cosine) {
+      ds_ *= 0.5;
+      continue;
+    }
+    bool leaves = false;
+    if (s_.detect && branch_.points.size() > 1) {
+      const auto t1 = std::chrono::steady_clock::now();
+      handle_events(cur_, *cand, reference_, leaves);
+      tm.locate += since(t1);
+    } else {
+      leaves = cand->orbit.p > s_.p_max || cand->orbit.p < s_.p_min;
+      if (leaves) {
+        stop("left the parameter range", true);
+        return false;
+      }
+    }
+    if (leaves) {
+      finished_ = true;
+      return false;
+    }
+    arclength_ += std::sqrt(prob_.norm2(axpy(cand->orbit, -1.0, cur_.orbit)));
+    cur_ = std::move(*cand);
+    reference_ = cur_.orbit;
+    branch_.points.push_back(make_point(cur_));
+    ++steps_;
+    if (s_.adapt_every > 0 && steps_ % s_.adapt_every == 0) {
+      const Vec mesh = adapted_mesh(cur_.orbit, cur_.orbit.intervals());
+      cur_.tangent = remesh(cur_.tangent, prob_.scheme(), mesh);
+      cur_.orbit = remesh(cur_.orbit, prob_.scheme(), mesh);
+      reference_ = cur_.orbit;
+    }
+    if (cur_.iterations <= 3) ds_ = std::min(1.5 * ds_, s_.ds_max);
+    else if (cur_.iterations >= 7) ds_ = std::max(0.6 * ds_, s_.ds_min);
+    if (cur_.orbit.T > period_limit_) {
+      stop(fmt::format("the period grew to {:.6g} (more than {:g} times its start): approaching a "
+                       "homoclinic orbit?",
+                       cur_.orbit.T, s_.period_limit_factor),
+           true);
+      return false;
+    }
+    if (static_cast<int>(branch_.points.size()) >= s_.max_points) {
+      stop("max_points reached", true);
+      return false;
+    }
+    return true;
+  }
+}
+
+}  // namespace cont::po

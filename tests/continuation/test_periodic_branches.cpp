@@ -1,0 +1,141 @@
+// Periodic-orbit continuation on closed-form cases. Mission tolerance on periodic branches:
+// |Δp| ≤ 1e-5·max(1, |p|); the trivial Floquet multiplier within 1e-6 of 1.
+#include <doctest/doctest.h>
+
+#include <cont/equilibrium_run.hpp>
+#include <cont/po/periodic_continuer.hpp>
+
+#include "problems.hpp"
+
+using namespace cont;
+using namespace cont::po;
+
+namespace {
+PeriodicBranch lco_from_first_hopf(std::shared_ptr<System> sys, Vec params, Vec guess, double lo,
+                                   double hi, PeriodicSettings ps, Labeler& labels) {
+  Settings s;
+  s.p_min = lo;
+  s.p_max = hi;
+  EquilibriumProblem eq(sys, params, 0);
+  const auto run = run_equilibria(eq, s, labels, start_from_guess(eq, guess, s));
+  const auto hbs = run.branches[0].special_points(PointType::HB);
+  REQUIRE(!hbs.empty());
+  const SpecialPoint& hb = *hbs[0];
+  PeriodicProblem prob(sys, params, 0, ps.ncol);
+  ps.p_min = lo;
+  ps.p_max = hi;
+  PeriodicContinuer run_po(prob, ps, labels,
+                           start_from_hopf(prob, hb.point.u, hb.point.p, hb.omega,
+                                           hb.critical_vectors.col(0), ps, hb.label),
+                           2);
+  while (run_po.advance()) {
+  }
+  return std::move(run_po).take_branch();
+}
+}  // namespace
+
+TEST_CASE("supercritical Hopf normal form: the LCO branch r = sqrt(mu - mu0) is stable") {
+  testproblems::HopfNormalForm hnf;  // μ0 = 0.5, ω = 2, σ = −1
+  Vec params(1);
+  params << 0.0;
+  Labeler labels;
+  PeriodicSettings ps;
+  ps.ntst = 20;
+  ps.ds = 0.05;
+  const PeriodicBranch br = lco_from_first_hopf(wrap(hnf), params, Vec::Zero(3), 0.0, 1.0, ps, labels);
+  CHECK(br.from == "HB1");
+  REQUIRE(br.points.size() > 5);
+  CHECK(br.complete);
+  CHECK(br.points.back().orbit.p == doctest::Approx(1.0).epsilon(1e-9));  // EP at the bound
+  for (std::size_t i = 1; i < br.points.size(); ++i) {
+    const Orbit& o = br.points[i].orbit;
+    const double r = std::sqrt(o.p - hnf.mu0);
+    CHECK(o.U.col(0).head(2).norm() == doctest::Approx(r).epsilon(1e-8));
+    CHECK(o.T == doctest::Approx(M_PI).epsilon(1e-9));
+    CHECK(br.points[i].stable);
+    CHECK(br.points[i].floquet.trivial_error < 1e-6);
+  }
+}
+
+TEST_CASE("Bautin normal form: subcritical cycles fold (LPC) at mu = -1/4 and become stable") {
+  Vec params(1);
+  params << -1.0;
+  Labeler labels;
+  PeriodicSettings ps;
+  ps.ntst = 20;
+  ps.ds = 0.05;
+  const PeriodicBranch br = lco_from_first_hopf(wrap(testproblems::Bautin{}), params, Vec::Zero(2), -1.0, 1.0, ps, labels);
+  std::vector<const PeriodicSpecialPoint*> lpc;
+  for (const auto& sp : br.special)
+    if (sp.type == PointType::LPC) lpc.push_back(&sp);
+  REQUIRE(lpc.size() == 1);
+  CHECK(lpc[0]->label == "LPC1");
+  CHECK(lpc[0]->point.orbit.p == doctest::Approx(-0.25).epsilon(1e-5));
+  CHECK(lpc[0]->point.orbit.U.col(0).norm() == doctest::Approx(std::sqrt(0.5)).epsilon(1e-4));
+  CHECK(lpc[0]->located == Located::converged);
+  CHECK(!br.points[lpc[0]->row - 1].stable);
+  CHECK(br.points[lpc[0]->row + 1].stable);
+}
+
+namespace {
+PeriodicBranch follow_unit_cycle(bool torus, Labeler& labels) {
+  testproblems::TransverseCycle tc;
+  tc.torus = torus;
+  auto sys = wrap(tc);
+  Vec params(1);
+  params << 0.0;
+  PeriodicSettings ps;
+  ps.ntst = 30;
+  ps.ds = 0.05;
+  ps.ds_max = 0.05;
+  ps.p_min = 0.0;
+  ps.p_max = 0.6;
+  PeriodicProblem prob(sys, params, 0, ps.ncol);
+  PeriodicStart st;
+  st.orbit.mesh = uniform_mesh(ps.ntst);
+  st.orbit.m = ps.ncol;
+  st.orbit.U = Mat::Zero(4, ps.ntst * ps.ncol + 1);
+  for (int c = 0; c < st.orbit.nodes(); ++c) {
+    const double t = double(c) / (st.orbit.nodes() - 1);
+    st.orbit.U(0, c) = std::cos(2 * M_PI * t);
+    st.orbit.U(1, c) = std::sin(2 * M_PI * t);
+  }
+  st.orbit.T = 2 * M_PI / tc.omega;
+  st.orbit.p = 0.0;
+  st.tangent = st.orbit;
+  st.tangent.U.setZero();
+  st.tangent.T = 0.0;
+  st.tangent.p = 1.0;
+  st.reference = st.orbit;
+  st.from = "start";
+  PeriodicContinuer run(prob, ps, labels, st, 1);
+  while (run.advance()) {
+  }
+  return std::move(run).take_branch();
+}
+}  // namespace
+
+TEST_CASE("period doubling PD at p = 0.3 where a multiplier crosses -1") {
+  Labeler labels;
+  const PeriodicBranch br = follow_unit_cycle(false, labels);
+  std::vector<const PeriodicSpecialPoint*> pd;
+  for (const auto& sp : br.special)
+    if (sp.type == PointType::PD) pd.push_back(&sp);
+  REQUIRE(pd.size() == 1);
+  CHECK(pd[0]->point.orbit.p == doctest::Approx(0.3).epsilon(1e-5));
+  CHECK(pd[0]->multiplier.real() == doctest::Approx(-1.0).epsilon(1e-5));
+  CHECK(br.points[pd[0]->row - 1].stable);
+  CHECK(!br.points[pd[0]->row + 1].stable);
+}
+
+TEST_CASE("torus point NS at p = 0.3 where a complex pair leaves the unit circle") {
+  Labeler labels;
+  const PeriodicBranch br = follow_unit_cycle(true, labels);
+  std::vector<const PeriodicSpecialPoint*> ns;
+  for (const auto& sp : br.special)
+    if (sp.type == PointType::NS) ns.push_back(&sp);
+  REQUIRE(ns.size() == 1);
+  CHECK(ns[0]->point.orbit.p == doctest::Approx(0.3).epsilon(1e-5));
+  CHECK(std::abs(ns[0]->multiplier) == doctest::Approx(1.0).epsilon(1e-5));
+  CHECK(std::arg(ns[0]->multiplier) != doctest::Approx(0.0));
+}
