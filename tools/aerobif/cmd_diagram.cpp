@@ -8,6 +8,7 @@
 
 #include "aerobif/case_file.hpp"
 #include "aerobif/input_error.hpp"
+#include "aerobif/lco_runs.hpp"
 #include "aerobif/model_registry.hpp"
 #include "aerobif/plotting.hpp"
 #include "aerobif/progress.hpp"
@@ -23,6 +24,16 @@ std::string describe(const cont::SpecialPoint& sp, const std::string& pname, int
   std::string s = fmt::format("{:<5} branch {:<2} {} = {:<14.10g}", sp.label, branch, pname, sp.point.p);
   if (sp.type == cont::PointType::HB)
     s += fmt::format(" omega = {:<11.7g} l1 = {:<11.4g} {}", sp.omega, sp.first_lyapunov, sp.criticality);
+  if (sp.located == cont::Located::guess) s += " [location not converged]";
+  if (!sp.note.empty()) s += " (" + sp.note + ")";
+  return s;
+}
+
+std::string describe_periodic(const cont::po::PeriodicSpecialPoint& sp, const std::string& pname, int branch) {
+  std::string s = fmt::format("{:<5} branch {:<2} {} = {:<14.10g} period = {:<11.7g}", sp.label, branch, pname,
+                              sp.point.orbit.p, sp.point.orbit.T);
+  if (sp.type != cont::PointType::EP)
+    s += fmt::format(" multiplier = ({:.6g}, {:.6g})", sp.multiplier.real(), sp.multiplier.imag());
   if (sp.located == cont::Located::guess) s += " [location not converged]";
   if (!sp.note.empty()) s += " (" + sp.note + ")";
   return s;
@@ -108,13 +119,51 @@ int run_diagram(const DiagramOptions& opt) {
     if (!br.complete)
       warnings.push_back(fmt::format("branch {} stopped early: {}", br.id, br.stop_reason));
   }
-  dir.write_results(run.branches, run.complete, warnings);
+  std::vector<cont::po::PeriodicBranch> lcos;
+  dir.write_results(run.branches, lcos, run.complete, warnings);
+
+  // LCO branches from every Hopf point.
+  bool complete = run.complete;
+  if (spec.periodic.enabled && !g_interrupted) {
+    LcoObserver lobs;
+    lobs.on_point = [&](const cont::po::PeriodicBranch& br) {
+      dir.stream_periodic(br);
+      const auto& pt = br.points.back();
+      progress.update(fmt::format("LCO branch {} from {}: {} points, {} = {:.8g} {}, period {:.6g}", br.id,
+                                  br.from, br.points.size(), pname, pt.orbit.p, unit, pt.orbit.T));
+    };
+    lobs.on_special = [&](const cont::po::PeriodicBranch& br, const cont::po::PeriodicSpecialPoint& sp) {
+      const std::string line = describe_periodic(sp, pname, br.id);
+      dir.log(line);
+      progress.message(line);
+    };
+    lobs.on_branch_done = [&](const cont::po::PeriodicBranch& br) {
+      dir.finish_periodic(br);
+    };
+    lobs.interrupted = [] { return g_interrupted.load(); };
+    std::signal(SIGINT, on_sigint);
+    lcos = run_lco_branches(model, free, spec, run.branches, labels,
+                            static_cast<int>(run.branches.size()) + 1, lobs);
+    std::signal(SIGINT, SIG_DFL);
+    progress.finish();
+    for (const auto& br : lcos) {
+      if (!br.complete) {
+        warnings.push_back(fmt::format("LCO branch {} (from {}) stopped early: {}", br.id, br.from, br.stop_reason));
+        complete = false;
+      }
+    }
+    dir.write_results(run.branches, lcos, complete, warnings);
+  }
 
   if (!opt.quiet) {
     fmt::print("{} equilibrium branch{} of {} in {}\n", run.branches.size(),
                run.branches.size() == 1 ? "" : "es", spec.name, dir.path().string());
     for (const cont::Branch& br : run.branches)
       for (const cont::SpecialPoint& sp : br.special) fmt::print("  {}\n", describe(sp, pname, br.id));
+    for (const auto& br : lcos) {
+      fmt::print("  LCO branch {} from {}: {} points\n", br.id, br.from, br.points.size());
+      for (const auto& sp : br.special) fmt::print("  {}\n", describe_periodic(sp, pname, br.id));
+    }
   }
   if (opt.plot) {
     const std::string warn = run_plot_script("plot_diagram.py", {dir.path().string()});
@@ -126,7 +175,7 @@ int run_diagram(const DiagramOptions& opt) {
     }
   }
   for (const auto& w : warnings) dir.log("warning: " + w);
-  if (!run.complete) {
+  if (!complete) {
     for (const auto& w : warnings)
       if (w.rfind("no plot", 0) != 0) fmt::print(stderr, "aerobif: warning: {}\n", w);
     return exit_partial;

@@ -112,7 +112,8 @@ void RunDirectory::finish_branch(const cont::Branch& branch) {
   out.flush();
 }
 
-void RunDirectory::write_results(const std::vector<cont::Branch>& branches, bool complete,
+void RunDirectory::write_results(const std::vector<cont::Branch>& branches,
+                                 const std::vector<cont::po::PeriodicBranch>& periodic, bool complete,
                                  const std::vector<std::string>& warnings) {
   const std::string& pname = model_.param_names[free_];
   json doc;
@@ -203,6 +204,62 @@ void RunDirectory::write_results(const std::vector<cont::Branch>& branches, bool
                              std::isfinite(sp.omega) ? fmt::format("{:.15g}", sp.omega) : "",
                              std::isfinite(sp.first_lyapunov) ? fmt::format("{:.10g}", sp.first_lyapunov) : "",
                              sp.criticality, sp.point.n_unstable, sp.note);
+    }
+    jb["special"] = std::move(specials);
+    jbranches.push_back(std::move(jb));
+  }
+  for (const cont::po::PeriodicBranch& br : periodic) {
+    json jb;
+    jb["id"] = br.id;
+    jb["kind"] = "periodic";
+    jb["from"] = br.from;
+    jb["complete"] = br.complete;
+    jb["stop_reason"] = br.stop_reason;
+    auto extremes = [&](const cont::po::PeriodicPoint& pt, json& into) {
+      const OrbitSummary sum = summarize_orbit(pt.orbit, model_, free_);
+      into["p"] = pt.orbit.p;
+      into["period"] = pt.orbit.T;
+      into["stable"] = pt.stable;
+      into["n_unstable"] = pt.n_unstable;
+      into["min"] = vec_json(sum.min);
+      into["max"] = vec_json(sum.max);
+      json m = json::object();
+      for (std::size_t i = 0; i < model_.monitor_names.size(); ++i)
+        m[model_.monitor_names[i]] = {{"min", number_or_null(sum.mon_min[static_cast<int>(i)])},
+                                      {"max", number_or_null(sum.mon_max[static_cast<int>(i)])}};
+      into["monitors"] = std::move(m);
+      json mods = json::array();
+      for (int i = 0; i < pt.floquet.multipliers.size(); ++i) mods.push_back(number_or_null(std::abs(pt.floquet.multipliers[i])));
+      into["multipliers_abs"] = std::move(mods);
+      into["trivial_multiplier_error"] = number_or_null(pt.floquet.trivial_error);
+    };
+    json pts = json::array();
+    for (const cont::po::PeriodicPoint& pt : br.points) {
+      json jp;
+      extremes(pt, jp);
+      if (!pt.label.empty()) jp["label"] = pt.label;
+      pts.push_back(std::move(jp));
+    }
+    jb["points"] = std::move(pts);
+    json specials = json::array();
+    for (const cont::po::PeriodicSpecialPoint& sp : br.special) {
+      json js;
+      js["label"] = sp.label;
+      js["type"] = std::string(cont::to_string(sp.type));
+      extremes(sp.point, js);
+      js["row"] = sp.row;
+      js["located"] = std::string(cont::to_string(sp.located));
+      js["bracket"] = {number_or_null(sp.bracket.lo), number_or_null(sp.bracket.hi)};
+      if (sp.type != cont::PointType::EP) js["multiplier"] = {sp.multiplier.real(), sp.multiplier.imag()};
+      js["multipliers"] = complex_list(sp.point.floquet.multipliers);
+      js["orbit_file"] = fmt::format("orbits/{}.csv", sp.label);
+      if (!sp.note.empty()) js["note"] = sp.note;
+      specials.push_back(std::move(js));
+      sp_text += fmt::format("{},{},{},{},{:.15g},{},{:.15g},{:.15g},,,,{},\"period {:.10g}; multiplier ({:.8g}, {:.8g}){}{}\"\n",
+                             sp.label, cont::to_string(sp.type), br.id, sp.row, sp.point.orbit.p,
+                             cont::to_string(sp.located), sp.bracket.lo, sp.bracket.hi, sp.point.n_unstable,
+                             sp.point.orbit.T, sp.multiplier.real(), sp.multiplier.imag(),
+                             sp.note.empty() ? "" : "; ", sp.note);
     }
     jb["special"] = std::move(specials);
     jbranches.push_back(std::move(jb));

@@ -11,11 +11,19 @@
 #include <vector>
 
 #include <cont/point.hpp>
+#include <cont/po/periodic_branch.hpp>
 
 #include "aerobif/case_file.hpp"
 #include "aerobif/model_registry.hpp"
 
 namespace aerobif {
+
+/// Extremes of the states and monitors over one period (the orbit sampled finely).
+struct OrbitSummary {
+  cont::Vec min, max;          ///< per state
+  cont::Vec mon_min, mon_max;  ///< per monitor
+};
+OrbitSummary summarize_orbit(const cont::po::Orbit& orbit, const ModelInstance& model, int free);
 
 class RunDirectory {
  public:
@@ -28,8 +36,13 @@ class RunDirectory {
   void stream_points(const cont::Branch& branch);
   /// Writes the remaining rows and closes the branch table.
   void finish_branch(const cont::Branch& branch);
+  /// Periodic branches: table rows as they come (all but the last), then the rest and an orbit
+  /// file orbits/<LABEL>.csv for every labelled point.
+  void stream_periodic(const cont::po::PeriodicBranch& branch);
+  void finish_periodic(const cont::po::PeriodicBranch& branch);
   /// diagram.json and special_points.csv for all branches so far.
-  void write_results(const std::vector<cont::Branch>& branches, bool complete,
+  void write_results(const std::vector<cont::Branch>& branches,
+                     const std::vector<cont::po::PeriodicBranch>& periodic, bool complete,
                      const std::vector<std::string>& warnings);
   /// manifest.toml: the case as resolved, every default filled in, tool version and date.
   void write_manifest(const std::vector<std::string>& argv);
@@ -38,6 +51,9 @@ class RunDirectory {
  private:
   std::ofstream& table_for(const cont::Branch& branch);
   void write_row(std::ofstream& out, const cont::Branch& branch, std::size_t row);
+  std::ofstream& periodic_table_for(const cont::po::PeriodicBranch& branch);
+  void write_periodic_row(std::ofstream& out, const cont::po::PeriodicBranch& branch, std::size_t row);
+  void write_orbit_file(const cont::po::PeriodicPoint& point) const;
 
   std::filesystem::path dir_;
   const CaseSpec& spec_;

@@ -106,11 +106,13 @@ def main():
         stable = [bool(p["stable"]) for p in pts]
         if kind == "periodic":
             lo_hi = [measure_of(p, measure, states, kind) for p in pts]
+            labelled = False
             for sel in (1, 0):
                 ys = [v[sel] * my for v in lo_hi]
                 for sx, sy, st in segments(xs, ys, stable):
                     ax.plot(sx, sy, color=colour, lw=2.6 if st else 1.0, ls="-" if st else "--",
-                            label=f"LCO {br['id']} (from {br['from']})" if sel == 1 and sx is xs[:len(sx)] else None)
+                            label=None if labelled else f"LCO {br['id']} (from {br['from']}): max/min")
+                    labelled = True
         else:
             ys = [measure_of(p, measure, states, kind) * my for p in pts]
             first = True
@@ -123,17 +125,15 @@ def main():
                 continue
             x = sp["p"] * px
             if kind == "periodic":
-                y = sp.get("max_measure")
-                if y is None:
-                    continue
-                y *= my
+                y = measure_of(sp, measure, states, kind)[1] * my
             else:
                 y = measure_of(sp, measure, states, "equilibrium") * my
             ax.plot([x], [y], marker="+", ms=11, mew=1.6, color="black", ls="none")
             ax.annotate(sp["label"], (x, y), textcoords="offset points", xytext=(4, 5), fontsize=9)
     ax.set_xlabel(f"{pname} [{punit}]" if punit != "-" else pname)
     ax.set_ylabel(f"{measure} [{munit}]" if munit != "-" else measure)
-    title = f"{os.path.basename(os.path.abspath(args.run_dir))}: solid stable, dashed unstable"
+    title = (f"{os.path.basename(os.path.abspath(args.run_dir))}: equilibria thin, LCO extremes thick; "
+             "solid stable, dashed unstable")
     if doc.get("status") == "partial":
         title += " (partial run)"
     ax.set_title(title, fontsize=10)
