@@ -7,7 +7,7 @@
 
 namespace cont::po {
 
-FloquetResult floquet_multipliers(const std::vector<CondensedInterval>& cond, int n) {
+FloquetResult floquet_multipliers(const std::vector<CondensedInterval>& cond, int n, const Vec* flow) {
   FloquetResult res;
   const int N = static_cast<int>(cond.size());
   if (N == 0) return res;
@@ -32,7 +32,8 @@ FloquetResult floquet_multipliers(const std::vector<CondensedInterval>& cond, in
       S /= scale;
     }
   }
-  Eigen::GeneralizedEigenSolver<Mat> ges(P, Mat(-S), false);
+  const bool with_vectors = flow && flow->norm() > 0;
+  Eigen::GeneralizedEigenSolver<Mat> ges(P, Mat(-S), with_vectors);
   if (ges.info() != Eigen::Success) return res;
   const CVec alphas = ges.alphas();
   const Vec betas = ges.betas();
@@ -51,7 +52,19 @@ FloquetResult floquet_multipliers(const std::vector<CondensedInterval>& cond, in
     const double d = std::abs(res.multipliers[i] - 1.0);
     if (d < best) best = d, res.trivial = i;
   }
-  res.trivial_error = best;
+  if (with_vectors) {
+    const CMat V = ges.eigenvectors();
+    const CVec f = flow->cast<Complex>() / flow->norm();
+    double align = -1.0;
+    for (int i = 0; i < n; ++i) {
+      const Complex z = res.multipliers[i];
+      if (std::abs(z - 1.0) > 0.05) continue;
+      const CVec v = V.col(order[i]);
+      const double c = std::abs(v.dot(f)) / std::max(1e-300, v.norm());
+      if (c > align) align = c, res.trivial = i;
+    }
+  }
+  res.trivial_error = std::abs(res.multipliers[res.trivial] - 1.0);
   res.ok = true;
   return res;
 }

@@ -89,9 +89,10 @@ std::optional<PeriodicContinuer::Candidate> PeriodicContinuer::point_on_step(con
   const Orbit pred = axpy(o0, step, t0);
   Candidate c;
   c.orbit = pred;
-  const CorrectorResult r = prob_.correct(c.orbit, ref, pred, t0, s_.corrector);
+  std::vector<CondensedInterval> lin;
+  const CorrectorResult r = prob_.correct(c.orbit, ref, pred, t0, s_.corrector, &lin);
   if (!r.converged) return std::nullopt;
-  if (!prob_.tangent_and_floquet(c.orbit, c.orbit, t0, c.tangent, c.floquet)) return std::nullopt;
+  if (!prob_.tangent_and_floquet(c.orbit, c.orbit, t0, c.tangent, c.floquet, &lin)) return std::nullopt;
   c.iterations = r.iterations;
   c.s = step;
   return c;
@@ -183,45 +184,54 @@ void PeriodicContinuer::handle_events(const Candidate& c0, const Candidate& c1, 
   const double ftol = s_.floquet_tolerance;
   if (c0.floquet.ok && c1.floquet.ok) {
     const int n0 = count_unstable_multipliers(c0.floquet, ftol), n1 = count_unstable_multipliers(c1.floquet, ftol);
-    if (n0 != n1) {
-      // The multiplier that crossed the unit circle, matched by nearest neighbour.
+    if (n0 != n1 && std::abs(n1 - n0) <= 2) {
+      // The crossing multiplier: at the end where it is outside the unit circle, the
+      // non-trivial multiplier outside and nearest to the circle. Its class (real > 0, real < 0,
+      // complex) names the point; the QZ algorithm returns real eigenvalues with Im = 0 exactly.
+      const Candidate& outside = n1 > n0 ? c1 : c0;
       int best = -1;
       double closest = std::numeric_limits<double>::infinity();
-      Complex mu0{};
-      for (int i = 0; i < c1.floquet.multipliers.size(); ++i) {
-        if (i == c1.floquet.trivial) continue;
-        const Complex z1 = c1.floquet.multipliers[i];
-        const int k = nearest(c0.floquet, z1);
-        if (k < 0) continue;
-        const Complex z0 = c0.floquet.multipliers[k];
-        if ((std::abs(z0) > 1 + ftol) != (std::abs(z1) > 1 + ftol) && std::abs(std::abs(z1) - 1) < closest) {
-          closest = std::abs(std::abs(z1) - 1), best = i, mu0 = z0;
-        }
+      for (int i = 0; i < outside.floquet.multipliers.size(); ++i) {
+        if (i == outside.floquet.trivial) continue;
+        const double d = std::abs(outside.floquet.multipliers[i]) - 1.0;
+        if (d > ftol && d < closest) closest = d, best = i;
       }
       if (best >= 0) {
-        const Complex z1 = c1.floquet.multipliers[best];
-        const bool real = std::abs(z1.imag()) <= 1e-6 * std::abs(z1) && std::abs(mu0.imag()) <= 1e-6 * std::abs(mu0);
+        const Complex z = outside.floquet.multipliers[best];
         PointType type = PointType::NS;
-        if (real) type = z1.real() < 0 ? PointType::PD : PointType::BP;
-        if (!(type == PointType::BP && lpc)) {
-          Complex track = mu0;
-          auto tau = [&](const Candidate& c) {
-            const int k = nearest(c.floquet, track);
-            if (k < 0) return 0.0;
-            track = c.floquet.multipliers[k];
-            return std::abs(track) - 1.0;
-          };
-          double f0 = std::abs(mu0) - 1.0, f1 = std::abs(z1) - 1.0;
-          // Within the Floquet tolerance of the circle counts as on it: a step that landed on
-          // the crossing has found the point.
-          if ((f0 > 0) == (f1 > 0)) {
-            if (std::abs(f0) <= ftol) f0 = 0.0;
-            else if (std::abs(f1) <= ftol) f1 = 0.0;
+        if (z.imag() == 0.0) type = z.real() < 0 ? PointType::PD : PointType::BP;
+        auto in_class = [type](Complex w) {
+          if (type == PointType::NS) return w.imag() != 0.0;
+          return w.imag() == 0.0 && (type == PointType::PD ? w.real() < 0 : w.real() > 0);
+        };
+        Complex track = z;
+        auto tau = [&](const Candidate& c) {
+          int k = -1;
+          double dk = std::numeric_limits<double>::infinity();
+          for (int i = 0; i < c.floquet.multipliers.size(); ++i) {
+            const Complex w = c.floquet.multipliers[i];
+            if (i == c.floquet.trivial || !in_class(w)) continue;
+            if (std::abs(w - track) < dk) dk = std::abs(w - track), k = i;
           }
-          if (f0 == 0.0 || f1 == 0.0 || (f0 > 0) != (f1 > 0)) {
-            auto [at, br, ok] = locate(tau, f0, f1);
-            found.push_back({type, at, br, ok, track, ""});
-          }
+          if (k < 0) return std::numeric_limits<double>::quiet_NaN();
+          track = c.floquet.multipliers[k];
+          return std::abs(track) - 1.0;
+        };
+        double f0 = tau(c0);
+        track = z;
+        double f1 = tau(c1);
+        track = z;
+        // Within the Floquet tolerance of the circle counts as on it: a step that landed on
+        // the crossing has found the point.
+        if ((f0 > 0) == (f1 > 0)) {
+          if (std::abs(f0) <= ftol) f0 = 0.0;
+          else if (std::abs(f1) <= ftol) f1 = 0.0;
+        }
+        const bool brackets = std::isfinite(f0) && std::isfinite(f1) &&
+                              (f0 == 0.0 || f1 == 0.0 || (f0 > 0) != (f1 > 0));
+        if (brackets && !(type == PointType::BP && lpc)) {
+          auto [at, br, ok] = locate(tau, f0, f1);
+          found.push_back({type, at, br, ok, track, ""});
         }
       }
     }

@@ -78,7 +78,8 @@ Orbit axpy(const Orbit& o, double s, const Orbit& t) {
 }
 
 CorrectorResult PeriodicProblem::correct(Orbit& o, const Orbit& reference, const Orbit& plane,
-                                         const Orbit& tangent, const CorrectorSettings& s) const {
+                                         const Orbit& tangent, const CorrectorSettings& s,
+                                         std::vector<CondensedInterval>* last) const {
   CorrectorResult res;
   const int n = this->n();
   const Mat tangent_gauss = at_gauss_points(tangent, scheme_);
@@ -110,6 +111,7 @@ CorrectorResult PeriodicProblem::correct(Orbit& o, const Orbit& reference, const
     const double step = d.lpNorm<Eigen::Infinity>();
     if (step <= s.tolerance * std::max(1.0, y.lpNorm<Eigen::Infinity>())) {
       res.converged = o.T > 0;
+      if (last) *last = cond;
       if (!res.converged) res.reason = "the period became negative";
       return res;
     }
@@ -125,10 +127,22 @@ CorrectorResult PeriodicProblem::correct(Orbit& o, const Orbit& reference, const
 
 bool PeriodicProblem::tangent_and_floquet(const Orbit& o, const Orbit& reference,
                                           const Orbit& previous, Orbit& tangent,
-                                          FloquetResult& floquet) const {
+                                          FloquetResult& floquet,
+                                          const std::vector<CondensedInterval>* linearization) const {
   const int n = this->n();
-  const auto cond = condense(linearize(o, true), n, o.m);
-  floquet = floquet_multipliers(cond, n);
+  std::vector<CondensedInterval> cond;
+  if (linearization) {
+    cond = *linearization;
+    for (auto& c : cond) {  // the homogeneous system: no residual
+      c.br.setZero();
+      c.c0.setZero();
+    }
+  } else {
+    cond = condense(linearize(o, true), n, o.m);
+  }
+  Vec flow(n);
+  system_->rhs(o.U.col(0), params_at(o.p), flow);
+  floquet = floquet_multipliers(cond, n, &flow);
   BorderRow phase = phase_row(o, reference);
   phase.rhs = 0.0;
   BorderRow last;

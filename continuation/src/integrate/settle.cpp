@@ -1,6 +1,7 @@
 // cont::settle: equilibrium / periodic / transient verdict on a sampled history (settle.hpp).
 #include "cont/integrate/settle.hpp"
 
+#include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -66,7 +67,9 @@ double crossing_time(Span t, Span x, std::size_t i, double level) {
   return 0.5 * (lo + hi);
 }
 
-/// Extreme value at sample i refined by the parabola through samples i−1, i, i+1.
+/// Extreme value at sample i refined by the quartic through samples i−2 … i+2 (error O(dt⁵) for
+/// smooth signals; the parabola through i−1, i, i+1 near the ends of the record): the stationary
+/// point of the interpolant between samples i−1 and i+1, found by Newton from the parabola's vertex.
 double vertex(Span t, Span x, std::size_t i) {
   if (i == 0 || i + 1 >= t.size()) return x[i];
   const double ta = t[i - 1], tb = t[i], tc = t[i + 1];
@@ -74,9 +77,33 @@ double vertex(Span t, Span x, std::size_t i) {
   const double fbc = (x[i + 1] - x[i]) / (tc - tb);
   const double fabc = (fbc - fab) / (tc - ta);
   if (fabc == 0.0) return x[i];
-  const double s = 0.5 * (ta + tb) - fab / (2.0 * fabc);
+  double s = 0.5 * (ta + tb) - fab / (2.0 * fabc);
   if (!(s >= ta && s <= tc)) return x[i];
-  return x[i - 1] + fab * (s - ta) + fabc * (s - ta) * (s - tb);
+  const double parabola = x[i - 1] + fab * (s - ta) + fabc * (s - ta) * (s - tb);
+  if (i < 2 || i + 2 >= t.size()) return parabola;
+  // Quartic in the local variable σ = (t − t_i)/h: monomial coefficients from the 5×5 system.
+  const double h = 0.5 * (tc - ta);
+  Eigen::Matrix<double, 5, 5> V;
+  Eigen::Matrix<double, 5, 1> rhs;
+  for (int r = 0; r < 5; ++r) {
+    const double sg = (t[i - 2 + r] - tb) / h;
+    double pw = 1.0;
+    for (int c = 0; c < 5; ++c, pw *= sg) V(r, c) = pw;
+    rhs[r] = x[i - 2 + r];
+  }
+  const Eigen::Matrix<double, 5, 1> a = V.partialPivLu().solve(rhs);
+  double sg = (s - tb) / h;
+  const double lo = (ta - tb) / h, hi = (tc - tb) / h;
+  for (int it = 0; it < 20; ++it) {
+    const double d1 = a[1] + sg * (2 * a[2] + sg * (3 * a[3] + sg * 4 * a[4]));
+    const double d2 = 2 * a[2] + sg * (6 * a[3] + sg * 12 * a[4]);
+    if (d2 == 0.0) return parabola;
+    const double step = d1 / d2;
+    sg -= step;
+    if (!(sg >= lo && sg <= hi)) return parabola;
+    if (std::abs(step) < 1e-14) break;
+  }
+  return a[0] + sg * (a[1] + sg * (a[2] + sg * (a[3] + sg * a[4])));
 }
 
 /// Index range [lo, hi) of the samples with ta ≤ t ≤ tb.
@@ -184,10 +211,9 @@ Settled settle(Span t, Span x, const SettleOptions& opt) {
 
   const double h = opt.hysteresis * 0.5 * tail_range;
   std::vector<double> c = crossings(t, x, tail_mean, h);
-  if (c.size() >= 2) {  // the level: mean over the last whole cycles
+  if (c.size() >= 2) {  // the level: mean over the last whole cycle (least biased by a trend)
     const std::size_t K = c.size() - 1;
-    const std::size_t j = K > static_cast<std::size_t>(opt.cycles) ? K - opt.cycles : 0;
-    c = crossings(t, x, mean_over(t, x, c[j], c[K]), h);
+    c = crossings(t, x, mean_over(t, x, c[K - 1], c[K]), h);
   }
   const int K = static_cast<int>(c.size()) - 1;
 

@@ -18,7 +18,11 @@ struct FloquetResult {
   bool ok = false;
 };
 
-FloquetResult floquet_multipliers(const std::vector<CondensedInterval>& cond, int n);
+/// `flow`: u'(0) of the orbit, the eigenvector of the trivial multiplier. With it the trivial
+/// multiplier is the one (within 0.05 of 1) whose eigenvector is most nearly parallel to the
+/// flow — robust where another multiplier passes near +1; without it, the one nearest 1.
+FloquetResult floquet_multipliers(const std::vector<CondensedInterval>& cond, int n,
+                                  const Vec* flow = nullptr);
 
 /// Number of non-trivial multipliers with |μ| > 1 + tol.
 int count_unstable_multipliers(const FloquetResult& f, double tol);

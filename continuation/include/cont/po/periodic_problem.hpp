@@ -39,13 +39,18 @@ class PeriodicProblem {
 
   /// Newton: o (the predictor on entry) is corrected on the plane through `plane` normal to
   /// `tangent`, with the phase fixed against `reference`.
+  /// `last`, if given, receives the condensed linearisation of the last iteration (at the
+  /// converged orbit up to one Newton step, i.e. to the tolerance): reusable for the tangent.
   CorrectorResult correct(Orbit& o, const Orbit& reference, const Orbit& plane, const Orbit& tangent,
-                          const CorrectorSettings& s) const;
+                          const CorrectorSettings& s,
+                          std::vector<CondensedInterval>* last = nullptr) const;
 
   /// At a solution o: the unit tangent oriented like `previous` (in the weighted norm) and the
   /// Floquet multipliers, from one linearisation. False if the bordered system is singular.
+  /// `linearization`: the condensed blocks from `correct` (else computed here).
   bool tangent_and_floquet(const Orbit& o, const Orbit& reference, const Orbit& previous,
-                           Orbit& tangent, FloquetResult& floquet) const;
+                           Orbit& tangent, FloquetResult& floquet,
+                           const std::vector<CondensedInterval>* linearization = nullptr) const;
 
   /// ∫|u|² + T² + p² for an orbit-shaped vector (the norm of the arclength).
   double norm2(const Orbit& v) const;
