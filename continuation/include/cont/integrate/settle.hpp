@@ -7,18 +7,20 @@
 // Method, for one scalar x(t_k):
 //  1. Equilibrium when the range of x over the tail (the last `tail_fraction` of the record) is at
 //     most max(equilibrium_tolerance·max(|mean|, range of the whole record), absolute_tolerance).
-//  2. Otherwise the level m = the mean over the tail, then the mean over the last whole cycles;
-//     the upward crossings of m (with a hysteresis of `hysteresis`·half the tail range, so that
-//     noise around m does not count) are located by a cubic through the four samples around each
-//     one (error O(dt⁴)). The period is the time between crossings; a waveform crossing its mean
-//     upwards g > 1 times per period (g ≤ max_crossings_per_period) is recognised by grouping g
-//     successive intervals, the smallest g that makes the cycles repeat.
+//  2. Otherwise the level m = the mean over the tail, then the mean over the last whole cycle
+//     (the one least biased by a remaining trend); the upward crossings of m (with a hysteresis of
+//     `hysteresis`·half the tail range, so that noise around m does not count) are located by a
+//     cubic through the four samples around each one (error O(dt⁴)). The period is the time
+//     between crossings; a waveform crossing its mean upwards g > 1 times per period
+//     (g ≤ max_crossings_per_period) is recognised by grouping g successive intervals: the
+//     smallest g that makes the cycles repeat.
 //  3. Over the last `cycles` whole periods (at least `min_cycles`): the peak-to-peak amplitude of
-//     each period (extremes refined by a parabola through the three samples around the largest and
-//     smallest sample, error O(dt⁴) for smooth signals) and its length. The spread
-//     (max − min)/mean of both over those periods is the convergence measure; both ≤
-//     `cycle_tolerance` → periodic. Else transient: growing if the last period's amplitude exceeds
-//     the first's, decaying if it is below, irregular if the amplitude holds but the period does not.
+//     each period and its length; extremes are refined by the stationary point of the quartic
+//     through the five samples around the largest / smallest sample (error O(dt⁵) for smooth
+//     signals: 1e-8 relative at 70 samples per period). The spread (max − min)/mean of periods
+//     and of amplitudes over those cycles is the convergence measure; both ≤ `cycle_tolerance`
+//     → periodic. Else transient: growing if the last period's amplitude exceeds the first's,
+//     decaying if it is below, irregular if the amplitude holds but the period does not.
 //  4. Too few crossings for `min_cycles` periods: transient, growing or decaying by comparing the
 //     range of the last tail with that of the one before.
 // Samples need not be uniform but must be increasing in t.
