@@ -236,6 +236,13 @@ void PeriodicContinuer::handle_events(const Candidate& c0, const Candidate& c1, 
       }
     }
   }
+  for (double v : s_.at) {
+    const double a = c0.orbit.p - v, b = c1.orbit.p - v;
+    if ((a < 0 && b >= 0) || (a > 0 && b <= 0)) {
+      auto [at, br, ok] = locate([v](const Candidate& c) { return c.orbit.p - v; }, a, b);
+      found.push_back({PointType::UZ, at, br, ok, Complex(), ""});
+    }
+  }
   leaves = c1.orbit.p > s_.p_max || c1.orbit.p < s_.p_min;
   std::optional<Found> end;
   if (leaves) {

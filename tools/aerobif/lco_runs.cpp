@@ -17,6 +17,7 @@ cont::po::PeriodicSettings periodic_settings(const CaseSpec& spec) {
   ps.ds_min = s.ds_min;
   ps.ds_max = s.ds_max;
   ps.corrector.tolerance = std::max(s.tolerance, 1e-10);
+  ps.at = s.at;
   return ps;
 }
 

@@ -32,6 +32,7 @@ struct PeriodicSettings {
   double period_limit_factor = 25.0;
   double min_tangent_cosine = 0.5;
   bool detect = true;       ///< LPC / PD / NS / BP detection [ISP]
+  std::vector<double> at;   ///< user points (UZ) at these parameter values [UZR]
 };
 
 /// Where a periodic branch starts: an orbit (possibly constant, at a Hopf point), its tangent,
