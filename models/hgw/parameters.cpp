@@ -54,10 +54,14 @@ Eigen::VectorXd preset_parameters(const std::string& preset) {
     return p;
   }
   if (preset == "goland") {
-    // Goland (1945): c = 6 ft, EA at 33 % and CG at 43 % chord, m = 0.746 slug/ft,
-    // I_α = 1.943 slug·ft²/ft, EI = 23.66e6 lb·ft², GJ = 2.39e6 lb·ft² (hgw-model.md §e).
-    // In-plane stiffness is not part of the classical data: β_η = 144 as for the HGW, which is
-    // "the Goland stiffness and geometry" (§e); it does not enter the α0 = 0 linear flutter.
+    // Goland (1945): c = 6 ft, EA at one third of the chord ("33 %"), CG 0.1c aft of it,
+    // m = 0.746 slug/ft, I_α = 1.943 slug·ft²/ft, EI = 23.66e6 lb·ft², GJ = 2.39e6 lb·ft²
+    // (hgw-model.md §e). The EA is at exactly c/3 (a = −1/3, as for the HGW, which is "the Goland
+    // stiffness and geometry"): this is what reproduces the spec's reference flutter numbers
+    // (Theodorsen k-method 136.0 m/s, k = 0.471; C = 1: 62.08 m/s); with 0.33c and 0.43c they
+    // come out at 136.95 and 64.52 m/s instead (tests/hgw/test_hopf.cpp).
+    // In-plane stiffness is not part of the classical data: β_η = 144 as for the HGW; it does not
+    // enter the α0 = 0 linear flutter.
     const double c = 1.8288;
     p[kL] = 6.096;
     p[kB] = 0.5 * c;
@@ -65,8 +69,8 @@ Eigen::VectorXd preset_parameters(const std::string& preset) {
     p[kDZeta] = 9.77e6;
     p[kDXi] = 0.987e6;
     p[kIXi] = 8.64;
-    p[kXEa] = 0.33 * c;
-    p[kXCg] = 0.43 * c;
+    p[kXEa] = c / 3.0;
+    p[kXCg] = c / 3.0 + 0.1 * c;
     p[kV] = 100.0;
     return p;
   }

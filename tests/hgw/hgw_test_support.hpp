@@ -40,11 +40,15 @@ inline double equilibrium(const HgwModel& m, const Eigen::VectorXd& p, Eigen::Ve
   return f.norm();
 }
 
-/// Eigenvalues of the Jacobian at x.
-inline Eigen::VectorXcd spectrum(const HgwModel& m, const Eigen::VectorXd& p, const Eigen::VectorXd& x) {
+/// Eigenvalues of the Jacobian at x (with eigenvectors when `vectors`).
+inline Eigen::EigenSolver<Eigen::MatrixXd> eigen(const HgwModel& m, const Eigen::VectorXd& p, const Eigen::VectorXd& x,
+                                                  bool vectors) {
   Eigen::MatrixXd J(m.dim(), m.dim());
   m.jacobian(x, p, J);
-  return Eigen::EigenSolver<Eigen::MatrixXd>(J, false).eigenvalues();
+  return Eigen::EigenSolver<Eigen::MatrixXd>(J, vectors);
+}
+inline Eigen::VectorXcd spectrum(const HgwModel& m, const Eigen::VectorXd& p, const Eigen::VectorXd& x) {
+  return eigen(m, p, x, false).eigenvalues();
 }
 
 struct HopfPoint {
@@ -54,19 +58,23 @@ struct HopfPoint {
   Eigen::VectorXcd q;    ///< critical eigenvector (state space)
 };
 
-/// Selects the "critical" real part of a spectrum: by default the largest over ALL eigenvalues
-/// (the weakly drag-damped in-plane pairs near the axis must not be missed, hgw-model.md
-/// "Continuation settings"); with omega_guess > 0, the eigenvalue whose frequency is nearest.
-inline double critical_real(const Eigen::VectorXcd& ev, double omega_guess, double* omega = nullptr) {
-  int best = 0;
-  for (int i = 1; i < ev.size(); ++i) {
-    const bool better = omega_guess > 0
-                            ? std::abs(std::abs(ev[i].imag()) - omega_guess) < std::abs(std::abs(ev[best].imag()) - omega_guess)
-                            : ev[i].real() > ev[best].real();
-    if (better) best = i;
+/// Which eigenvalues count for stability.
+enum class Track {
+  all,           ///< the largest real part over ALL eigenvalues (default: the weakly drag-damped
+                 ///< in-plane pairs near the axis must not be missed, hgw-model.md "Continuation settings")
+  not_in_plane,  ///< skip eigenvalues whose eigenvector is mostly in-plane (share_w > ½): for
+                 ///< CD0 = 0, where the in-plane modes are exactly neutral at α0 = 0 and their
+                 ///< real parts are round-off of either sign
+};
+
+/// Index of the critical eigenvalue of `es` under `track`.
+inline int critical_index(const HgwModel& m, const Eigen::EigenSolver<Eigen::MatrixXd>& es, Track track) {
+  int best = -1;
+  for (int i = 0; i < es.eigenvalues().size(); ++i) {
+    if (track == Track::not_in_plane && m.participation(es.eigenvectors().col(i)).share_w > 0.5) continue;
+    if (best < 0 || es.eigenvalues()[i].real() > es.eigenvalues()[best].real()) best = i;
   }
-  if (omega) *omega = std::abs(ev[best].imag());
-  return ev[best].real();
+  return best;
 }
 
 /// Equilibrium at speed V, continued from x (natural-parameter steps from V_from if given).
@@ -78,26 +86,25 @@ inline Eigen::VectorXd equilibrium_at(const HgwModel& m, Eigen::VectorXd p, doub
 }
 
 /// Hopf point in V in [V_lo, V_hi] (stable at V_lo, unstable at V_hi) by bisection to |ΔV| ≤ tol.
-/// The equilibrium is tracked from V_lo by Newton (it is bent statically by drag and α0).
+/// The equilibrium is tracked from rest by Newton (it is bent statically by drag and α0).
 inline HopfPoint hopf_in_V(const HgwModel& m, const Eigen::VectorXd& p, double V_lo, double V_hi,
-                           double omega_guess = 0.0, double tol = 1e-9) {
+                           Track track = Track::all, double tol = 1e-9) {
   Eigen::VectorXd x = Eigen::VectorXd::Zero(m.dim());
-  // March to V_lo in a few steps so Newton always starts close.
-  for (int k = 1; k <= 10; ++k) x = equilibrium_at(m, p, V_lo * k / 10.0, x);
-  Eigen::VectorXd x_lo = x;
+  for (int k = 1; k <= 10; ++k) x = equilibrium_at(m, p, V_lo * k / 10.0, x);  // Newton always starts close
+  const Eigen::VectorXd x_lo = x;
   auto g = [&](double V, Eigen::VectorXd& xg) {
     xg = equilibrium_at(m, p, V, xg);
     Eigen::VectorXd pv = p;
     set(m, pv, "V", V);
-    return critical_real(spectrum(m, pv, xg), omega_guess);
+    const auto es = eigen(m, pv, xg, track != Track::all);
+    return es.eigenvalues()[critical_index(m, es, track)].real();
   };
   Eigen::VectorXd xh = x_lo;
-  // March to V_hi in small steps (large static deflections at α0 ≠ 0).
   for (int k = 1; k <= 20; ++k) xh = equilibrium_at(m, p, V_lo + (V_hi - V_lo) * k / 20.0, xh);
-  const double glo = g(V_lo, x_lo), ghi = g(V_hi, xh);
+  Eigen::VectorXd xa = x_lo;
+  const double glo = g(V_lo, xa), ghi = g(V_hi, xh);
   if (!(glo < 0 && ghi > 0)) throw std::runtime_error("hgw_test: no stability change in the bracket");
   double a = V_lo, b = V_hi;
-  Eigen::VectorXd xa = x_lo;
   while (b - a > tol) {
     const double c = 0.5 * (a + b);
     Eigen::VectorXd xc = xa;
@@ -111,16 +118,10 @@ inline HopfPoint hopf_in_V(const HgwModel& m, const Eigen::VectorXd& p, double V
   h.x = equilibrium_at(m, p, h.V, xa);
   Eigen::VectorXd pv = p;
   set(m, pv, "V", h.V);
-  Eigen::MatrixXd J(m.dim(), m.dim());
-  m.jacobian(h.x, pv, J);
-  Eigen::EigenSolver<Eigen::MatrixXd> es(J);
-  double om = 0;
-  critical_real(es.eigenvalues(), omega_guess, &om);
-  int best = 0;
-  for (int i = 0; i < J.rows(); ++i)
-    if (std::abs(es.eigenvalues()[i].imag() - om) < std::abs(es.eigenvalues()[best].imag() - om)) best = i;
-  h.omega = om;
-  h.q = es.eigenvectors().col(best);
+  const auto es = eigen(m, pv, h.x, true);
+  const int i = critical_index(m, es, track);
+  h.omega = std::abs(es.eigenvalues()[i].imag());
+  h.q = es.eigenvectors().col(i);
   return h;
 }
 
