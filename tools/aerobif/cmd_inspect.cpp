@@ -45,6 +45,20 @@ int run_list(const std::string& run_dir) {
 
 int run_plot(const PlotOptions& opt) {
   read_diagram(opt.run_dir);  // fail early, with a clear message, on a wrong directory
+  if (!opt.orbit.empty()) {
+    const fs::path orbit = fs::path(opt.run_dir) / "orbits" / (opt.orbit + ".csv");
+    if (!fs::exists(orbit))
+      throw InputError(opt.run_dir, opt.orbit, "no orbit stored for this label (orbits are kept for labelled points of LCO branches)");
+    std::vector<std::string> args{opt.run_dir, opt.orbit};
+    if (!opt.measure.empty()) args.insert(args.end(), {"--measure", opt.measure});
+    const std::string warn = run_plot_script("plot_orbit.py", args);
+    if (!warn.empty()) {
+      fmt::print(stderr, "aerobif: {}\n", warn);
+      return exit_internal;
+    }
+    fmt::print("{}\n", (fs::path(opt.run_dir) / ("orbit_" + opt.orbit + ".png")).string());
+    return exit_ok;
+  }
   std::vector<std::string> args{opt.run_dir};
   if (!opt.measure.empty()) args.insert(args.end(), {"--measure", opt.measure});
   if (!opt.units.empty()) args.insert(args.end(), {"--units", opt.units});

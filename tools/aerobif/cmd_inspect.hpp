@@ -11,6 +11,7 @@ struct PlotOptions {
   std::string run_dir;
   std::string measure;  ///< "" = the run's default
   std::string units;    ///< "" = the run's default; "si" or "imperial"
+  std::string orbit;    ///< a label: draw that orbit (time series, phase portrait) instead
 };
 /// Redraws diagram.png/svg; exit code.
 int run_plot(const PlotOptions& options);

@@ -253,6 +253,11 @@ void RunDirectory::write_results(const std::vector<cont::Branch>& branches,
       if (sp.type != cont::PointType::EP) js["multiplier"] = {sp.multiplier.real(), sp.multiplier.imag()};
       js["multipliers"] = complex_list(sp.point.floquet.multipliers);
       js["orbit_file"] = fmt::format("orbits/{}.csv", sp.label);
+      // The collocation representation itself, so that a run can restart from this label.
+      const cont::po::Orbit& o = sp.point.orbit;
+      json nodes = json::array();
+      for (int c = 0; c < o.nodes(); ++c) nodes.push_back(vec_json(o.U.col(c)));
+      js["orbit"] = {{"mesh", vec_json(o.mesh)}, {"ncol", o.m}, {"period", o.T}, {"nodes", std::move(nodes)}};
       if (!sp.note.empty()) js["note"] = sp.note;
       specials.push_back(std::move(js));
       sp_text += fmt::format("{},{},{},{},{:.15g},{},{:.15g},{:.15g},,,,{},\"period {:.10g}; multiplier ({:.8g}, {:.8g}){}{}\"\n",
