@@ -258,9 +258,63 @@ PlotSpec read_plot(const Reader& r, const toml::table& root) {
   return p;
 }
 
+// ---- [simulate] (aerobif simulate) -------------------------------------------------------------
+SimulateSpec read_simulate(const Reader& r, const toml::table& root, bool required) {
+  SimulateSpec sim;
+  const toml::node* node = root.get("simulate");
+  if (!node) {
+    if (required)
+      r.fail("simulate", "missing table [simulate] (at least t_end, or --set simulate.t_end=VALUE)");
+    return sim;
+  }
+  sim.present = true;
+  const toml::table& t = r.table(*node, "simulate");
+  r.only_keys(t, "simulate",
+              {"t_end", "dt_output", "initial", "perturb", "rtol", "atol", "method", "max_step", "max_steps"});
+  auto positive = [&](const char* key, double& out) {
+    if (auto v = t.get(key)) {
+      out = r.number(*v, std::string("simulate.") + key);
+      if (!(out > 0)) r.fail(std::string("simulate.") + key, "must be > 0");
+      return true;
+    }
+    return false;
+  };
+  if (!positive("t_end", sim.t_end) && required)
+    r.fail("simulate.t_end", "missing: give the final time (or --set simulate.t_end=VALUE)");
+  if (positive("dt_output", sim.dt_output) && sim.t_end > 0) {
+    if (sim.dt_output > sim.t_end) r.fail("simulate.dt_output", "must not exceed t_end");
+    if (sim.t_end / sim.dt_output > 1e8)
+      r.fail("simulate.dt_output", fmt::format("too small: t_end/dt_output = {:.3g} samples (at most 1e8)",
+                                               sim.t_end / sim.dt_output));
+  }
+  if (auto v = t.get("initial"))
+    for (auto&& [k, x] : r.table(*v, "simulate.initial"))
+      sim.initial.emplace_back(std::string(k.str()), r.number(x, "simulate.initial." + std::string(k.str())));
+  if (auto v = t.get("perturb")) sim.perturb = r.number(*v, "simulate.perturb");
+  if (required && sim.initial.empty() && !sim.perturb)
+    r.fail("simulate", "give initial (a table: state = value) or perturb (a number: start from the "
+                       "equilibrium plus this perturbation)");
+  if (positive("rtol", sim.rtol) && (sim.rtol < 1e-14 || sim.rtol > 0.1))
+    r.fail("simulate.rtol", "must lie in [1e-14, 0.1]");
+  positive("atol", sim.atol);
+  if (auto v = t.get("method")) {
+    sim.method = r.string(*v, "simulate.method");
+    if (sim.method != "bdf" && sim.method != "adams")
+      r.fail("simulate.method", fmt::format("unknown method \"{}\" (expected \"bdf\" or \"adams\")", sim.method));
+  }
+  positive("max_step", sim.max_step);
+  if (auto v = t.get("max_steps")) {
+    sim.max_steps = r.integer(*v, "simulate.max_steps");
+    if (sim.max_steps < 1) r.fail("simulate.max_steps", "must be at least 1");
+  }
+  return sim;
+}
+// ---- end [simulate] -----------------------------------------------------------------------------
+
 }  // namespace
 
-CaseSpec read_case_file(const std::string& path, const std::vector<std::string>& overrides) {
+CaseSpec read_case_file(const std::string& path, const std::vector<std::string>& overrides,
+                        CaseUse use) {
   CaseSpec spec;
   spec.path = path;
   spec.name = std::filesystem::path(path).stem().string();
@@ -274,10 +328,12 @@ CaseSpec read_case_file(const std::string& path, const std::vector<std::string>&
   }
   for (const std::string& o : overrides) apply_override(root, o, spec);
   const Reader r(path);
-  r.only_keys(root, "", {"model", "continuation", "plot"});
+  r.only_keys(root, "", {"model", "continuation", "plot", "simulate"});
   spec.model = read_model(r, root);
-  spec.continuation = read_continuation(r, root, spec.periodic);
+  spec.has_continuation = use == CaseUse::diagram || root.get("continuation") != nullptr;
+  if (spec.has_continuation) spec.continuation = read_continuation(r, root, spec.periodic);
   spec.plot = read_plot(r, root);
+  spec.simulate = read_simulate(r, root, use == CaseUse::simulate);
   return spec;
 }
 

@@ -47,6 +47,27 @@ struct PlotSpec {
   std::string units = "si";
 };
 
+// ---- [simulate] (aerobif simulate) -------------------------------------------------------------
+/// [simulate]: direct time integration of the model with CVODE (`aerobif simulate`).
+struct SimulateSpec {
+  bool present = false;     ///< the table is in the file (or was created by --set simulate.KEY)
+  double t_end = 0.0;       ///< final time [s for built-in models; the model's unit otherwise]; > 0
+  double dt_output = 0.0;   ///< spacing of the output samples; 0 = t_end/2000
+  /// Initial state (state → value; all states or none). With `perturb`: the Newton guess.
+  std::vector<std::pair<std::string, double>> initial;
+  /// Start from the equilibrium at the case's parameters plus perturb·d, d the real eigenvector
+  /// of the rightmost eigenvalue of ∂f/∂u there (largest component 1).
+  std::optional<double> perturb;
+  double rtol = 1e-8;       ///< CVODE relative tolerance (cont::IntegrateOptions)
+  double atol = 1e-10;      ///< CVODE absolute tolerance
+  std::string method = "bdf";  ///< "bdf" (stiff) | "adams" (non-stiff)
+  double max_step = 0.0;    ///< largest internal step; 0 = no limit
+  long max_steps = 1'000'000;  ///< budget of internal steps over the run
+};
+/// What a case file is read for: `diagram` needs [continuation]; `simulate` needs [simulate].
+enum class CaseUse { diagram, simulate };
+// ---- end [simulate] -----------------------------------------------------------------------------
+
 struct CaseSpec {
   std::string path;  ///< the file as given
   std::string name;  ///< file stem: runs/<name> is the default run directory
@@ -54,12 +75,16 @@ struct CaseSpec {
   ContinuationSpec continuation;
   PeriodicSpec periodic;
   PlotSpec plot;
+  bool has_continuation = true;  ///< false only for CaseUse::simulate without [continuation]
+  SimulateSpec simulate;         ///< [simulate]
   /// Bare --set NAME=VALUE overrides: model parameters (checked against the model later).
   std::vector<std::string> set_parameters;
 };
 
 /// Reads and validates a case file; `overrides` are "NAME=VALUE" strings from --set (NAME a model
 /// parameter or a dotted key such as continuation.ds; VALUE in TOML syntax).
-CaseSpec read_case_file(const std::string& path, const std::vector<std::string>& overrides = {});
+/// `use` = simulate: [continuation] becomes optional and [simulate] (with t_end) required.
+CaseSpec read_case_file(const std::string& path, const std::vector<std::string>& overrides = {},
+                        CaseUse use = CaseUse::diagram);
 
 }  // namespace aerobif

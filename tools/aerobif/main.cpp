@@ -1,5 +1,6 @@
 // aerobif — nonlinear aeroelastic stability of very flexible wings.
 //   aerobif diagram CASE.toml [--out DIR] [--set NAME=VALUE ...] [--quiet]
+//   aerobif simulate CASE.toml [--out DIR] [--set NAME=VALUE ...] [--quiet] [--no-plot]
 //   aerobif list RUN_DIR
 //   aerobif plot RUN_DIR [--measure NAME] [--units si|imperial]
 // Exit codes: 0 complete, 1 internal error, 2 bad input, 3 partial result.
@@ -8,6 +9,7 @@
 
 #include "aerobif/cmd_diagram.hpp"
 #include "aerobif/cmd_inspect.hpp"
+#include "aerobif/cmd_simulate.hpp"
 #include "aerobif/input_error.hpp"
 #include "aerobif/version.hpp"
 
@@ -32,6 +34,22 @@ int main(int argc, char** argv) {
   bool no_plot = false;
   dg->add_flag("--no-plot", no_plot, "write the data only, no diagram.png/svg");
 
+  // ---- simulate (cmd_simulate.hpp) ----
+  SimulateOptions simulate;
+  simulate.argv = diagram.argv;
+  auto* sm = app.add_subcommand("simulate", "Integrate the model in time (SUNDIALS CVODE) from [simulate]: "
+                                            "time histories, what the motion settles to (equilibrium, "
+                                            "periodic with period and extremes), plot");
+  sm->add_option("case", simulate.case_file, "case file (TOML) with a [simulate] table")->required();
+  sm->add_option("--out", simulate.out_dir, "run directory (default: runs/<case name>-simulate)");
+  sm->add_option("--set", simulate.set,
+                 "override NAME=VALUE: a model parameter (e.g. V=20) or a dotted case-file key "
+                 "(e.g. simulate.t_end=100); repeatable");
+  sm->add_flag("--quiet,-q", simulate.quiet, "no progress and no summary on the terminal");
+  bool sim_no_plot = false;
+  sm->add_flag("--no-plot", sim_no_plot, "write the data only, no simulation.png/svg");
+  // ---- end simulate ----
+
   std::string list_dir;
   auto* ls = app.add_subcommand("list", "List the labelled points of a run directory");
   ls->add_option("run_dir", list_dir, "run directory")->required();
@@ -54,6 +72,10 @@ int main(int argc, char** argv) {
     if (*dg) {
       diagram.plot = !no_plot;
       return run_diagram(diagram);
+    }
+    if (*sm) {
+      simulate.plot = !sim_no_plot;
+      return run_simulate(simulate);
     }
     if (*ls) return run_list(list_dir);
     if (*pl) return run_plot(plot);
