@@ -27,14 +27,20 @@
 
 namespace models::hgw {
 
-/// `[model.options]` (not continuable). Defaults from the convergence study reported in
-/// tests/hgw/test_convergence.cpp.
+/// `[model.options]` (not continuable).
+///
+/// Default mode counts from the convergence study of hgw-model.md §b (tests/hgw/test_convergence.cpp):
+/// in the paper's configurations (L = 100 ft and AR 40, β_η = 144 … 4, α0 = 0 and 2.8°, both
+/// relative-wind variants, ζ = 0 and 0.003) adding one mode to any field from 4 + 4 + 4 moves the
+/// Hopf speed by ≤ 6.6e-4 (relative) and never flips the sign of l1; from 3 + 3 + 3 it moves it by
+/// up to 2.4e-3 at α0 = 2.8° (one more in-plane mode), and 2 + 2 + 2 flips the criticality there.
+/// 24 quadrature points: doubling them changes the Hopf speed by < 1e-10 up to 10 modes per field.
 struct Options {
   std::string preset = "hgw";  ///< "hgw" (L = 100 ft), "hgw20" (L = 20 ft), "goland"
-  int modes_v = 3;             ///< out-of-plane bending modes (≥ 0)
-  int modes_w = 3;             ///< in-plane bending modes (≥ 0)
-  int modes_phi = 3;           ///< torsion modes (≥ 0); at least one mode in total
-  int quadrature_points = 32;  ///< spanwise Gauss–Legendre points (≥ max modes + 1)
+  int modes_v = 4;             ///< out-of-plane bending modes (≥ 0)
+  int modes_w = 4;             ///< in-plane bending modes (≥ 0)
+  int modes_phi = 4;           ///< torsion modes (≥ 0); at least one mode in total
+  int quadrature_points = 24;  ///< spanwise Gauss–Legendre points (> largest mode count)
   std::string aero = "quasi_steady_theodorsen";  ///< or "relative_wind", "qs0" (§c)
   bool trim = false;           ///< α0(V) = W_eff/(ρV²bC_Lα L) instead of alpha0_deg (§d)
   std::string atmosphere = "fixed";  ///< "fixed" (ρ = rho) or "isa" (ρ from altitude)

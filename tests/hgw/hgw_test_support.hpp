@@ -125,4 +125,70 @@ inline HopfPoint hopf_in_V(const HgwModel& m, const Eigen::VectorXd& p, double V
   return h;
 }
 
+
+/// Complex bilinear form B(u, v) = D²f[u, v] from the model's real one (bilinearity).
+inline Eigen::VectorXcd B_complex(const HgwModel& m, const Eigen::VectorXd& p, const Eigen::VectorXd& x,
+                                  const Eigen::VectorXcd& u, const Eigen::VectorXcd& v) {
+  const int N = m.dim();
+  Eigen::VectorXd rr(N), ii(N), ri(N), ir(N);
+  const Eigen::VectorXd ur = u.real(), ui = u.imag(), vr = v.real(), vi = v.imag();
+  m.second_derivative(x, p, ur, vr, rr);
+  m.second_derivative(x, p, ui, vi, ii);
+  m.second_derivative(x, p, ur, vi, ri);
+  m.second_derivative(x, p, ui, vr, ir);
+  return (rr - ii).cast<std::complex<double>>() + std::complex<double>(0, 1) * (ri + ir).cast<std::complex<double>>();
+}
+
+/// Complex trilinear form C(u, v, w) = D³f[u, v, w] (trilinearity: 8 real evaluations).
+inline Eigen::VectorXcd C_complex(const HgwModel& m, const Eigen::VectorXd& p, const Eigen::VectorXd& x,
+                                  const Eigen::VectorXcd& u, const Eigen::VectorXcd& v, const Eigen::VectorXcd& w) {
+  const int N = m.dim();
+  Eigen::VectorXcd out = Eigen::VectorXcd::Zero(N);
+  Eigen::VectorXd t(N);
+  const Eigen::VectorXd parts[3][2] = {{u.real(), u.imag()}, {v.real(), v.imag()}, {w.real(), w.imag()}};
+  for (int a = 0; a < 2; ++a)
+    for (int b = 0; b < 2; ++b)
+      for (int c = 0; c < 2; ++c) {
+        m.third_derivative(x, p, parts[0][a], parts[1][b], parts[2][c], t);
+        const int k = a + b + c;  // factor i^k
+        const std::complex<double> f = k == 0 ? 1.0 : k == 1 ? std::complex<double>(0, 1) : k == 2 ? -1.0 : std::complex<double>(0, -1);
+        out += f * t.cast<std::complex<double>>();
+      }
+  return out;
+}
+
+/// First Lyapunov coefficient at a Hopf point (Kuznetsov, "Elements of Applied Bifurcation
+/// Theory", 3rd ed., eq. 3.20 / 8.23): A q = iωq, Aᵀp = −iωp, ⟨q, q⟩ = 1, ⟨p, q⟩ = 1,
+/// l1 = Re[⟨p, C(q,q,q̄)⟩ − 2⟨p, B(q, A⁻¹B(q,q̄))⟩ + ⟨p, B(q̄, (2iω − A)⁻¹B(q,q))⟩] / (2ω).
+/// With the model's exact B and C. l1 < 0: supercritical.
+inline double first_lyapunov(const HgwModel& m, const Eigen::VectorXd& p, const Eigen::VectorXd& x) {
+  using cd = std::complex<double>;
+  const int N = m.dim();
+  Eigen::MatrixXd A(N, N);
+  m.jacobian(x, p, A);
+  Eigen::EigenSolver<Eigen::MatrixXd> es(A), est(A.transpose());
+  // The critical pair: the eigenvalue with Im > 0 nearest the imaginary axis... among those
+  // with the largest real part (at a Hopf point located by bisection, Re λ ≈ 0).
+  int iq = -1;
+  for (int i = 0; i < N; ++i)
+    if (es.eigenvalues()[i].imag() > 0 && (iq < 0 || es.eigenvalues()[i].real() > es.eigenvalues()[iq].real())) iq = i;
+  const cd lam = es.eigenvalues()[iq];
+  const double om = lam.imag();
+  int ip = 0;
+  for (int i = 1; i < N; ++i)
+    if (std::abs(est.eigenvalues()[i] - std::conj(lam)) < std::abs(est.eigenvalues()[ip] - std::conj(lam))) ip = i;
+  Eigen::VectorXcd q = es.eigenvectors().col(iq);
+  q /= q.norm();
+  Eigen::VectorXcd pv = est.eigenvectors().col(ip);
+  pv /= std::conj(pv.dot(q));
+  const Eigen::VectorXcd qb = q.conjugate();
+  const Eigen::MatrixXcd Ac = A.cast<cd>();
+  const Eigen::VectorXcd Bqqb = B_complex(m, p, x, q, qb), Bqq = B_complex(m, p, x, q, q);
+  const Eigen::VectorXcd s1 = Ac.partialPivLu().solve(Bqqb);
+  const Eigen::VectorXcd s2 = (cd(0, 2 * om) * Eigen::MatrixXcd::Identity(N, N) - Ac).partialPivLu().solve(Bqq);
+  const cd val = pv.dot(C_complex(m, p, x, q, q, qb)) - 2.0 * pv.dot(B_complex(m, p, x, q, s1)) +
+                 pv.dot(B_complex(m, p, x, qb, s2));
+  return val.real() / (2.0 * om);
+}
+
 }  // namespace hgw_test

@@ -29,6 +29,26 @@ Options modes(int n, const char* aero, const char* preset = "hgw") {
   return Options{.preset = preset, .modes_v = n, .modes_w = n, .modes_phi = n, .aero = aero};
 }
 
+/// Hopf point and its first Lyapunov coefficient (exact B and C of the model, Kuznetsov's
+/// normalisation |q| = 1, ⟨p, q⟩ = 1 in SI state units).
+struct HopfL1 {
+  double V, omega, l1;
+};
+HopfL1 hopf_l1(const Options& o, std::initializer_list<std::pair<const char*, double>> sets, double V_lo,
+               double V_hi) {
+  const HgwModel m(o);
+  Eigen::VectorXd p = m.default_params();
+  for (const auto& [k, v] : sets) set(m, p, k, v);
+  const auto h = hgw_test::hopf_in_V(m, p, V_lo, V_hi);
+  set(m, p, "V", h.V);
+  return {h.V, h.omega, hgw_test::first_lyapunov(m, p, h.x)};
+}
+
+/// l1 agrees with a Spec value given to 3 significant digits (half a unit of the 3rd digit).
+bool l1_matches(double l1, double spec) {
+  return std::abs(l1 - spec) <= 0.5 * std::pow(10.0, std::floor(std::log10(std::abs(spec))) - 2) * (1 + 1e-9);
+}
+
 hgw_test::HopfPoint hopf(const Options& o, std::initializer_list<std::pair<const char*, double>> sets,
                          double V_lo, double V_hi, hgw_test::Track track = hgw_test::Track::all) {
   const HgwModel m(o);
@@ -215,6 +235,36 @@ TEST_CASE("row 6 and spec check: Goland k-method 136.0 m/s omega 70.1 k 0.471 - 
     CHECK(h.omega == doctest::Approx(qs.omega).epsilon(1e-9));
     if (n == 2) CHECK(matches(h.V, 62.08, 2));
   }
+}
+
+TEST_CASE("rows 8 16 17: first Lyapunov coefficients at alpha0 = 0 are negative (supercritical)") {
+  // Spec: relative_wind −6.28e-3 (row 8), default −2.05e-2 (row 16), default ζ = 0.003 −2.92e-2
+  // (row 17), all for 2+2+2 modes. Exact B and C: the error of l1 is set by the Hopf location
+  // (|ΔV| ≤ 1e-9 m/s), ≪ the 3 digits compared.
+  const auto r8 = hopf_l1(modes(2, "relative_wind"), {}, 10, 25);
+  CHECK(l1_matches(r8.l1, -6.28e-3));
+  const auto r16 = hopf_l1(modes(2, "quasi_steady_theodorsen"), {}, 10, 25);
+  CHECK(l1_matches(r16.l1, -2.05e-2));
+  const auto r17 = hopf_l1(modes(2, "quasi_steady_theodorsen"), {{"zeta", 0.003}}, 10, 25);
+  CHECK(l1_matches(r17.l1, -2.92e-2));
+}
+
+TEST_CASE("rows 13 18: at alpha0 = 2.8 deg the criticality flips between 2+2+2 (subcritical) and 3+3+3") {
+  const auto a = hopf_l1(modes(2, "relative_wind"), {{"alpha0_deg", 2.8}}, 10, 25);
+  CHECK(l1_matches(a.l1, 1.44e-3));  // row 13: l1 = +1.44e-3
+  CHECK(hopf_l1(modes(3, "relative_wind"), {{"alpha0_deg", 2.8}}, 10, 25).l1 < 0);
+  CHECK(hopf_l1(modes(2, "quasi_steady_theodorsen"), {{"alpha0_deg", 2.8}, {"zeta", 0.003}}, 10, 25).l1 > 0);
+  CHECK(hopf_l1(modes(3, "quasi_steady_theodorsen"), {{"alpha0_deg", 2.8}, {"zeta", 0.003}}, 10, 25).l1 < 0);
+}
+
+TEST_CASE("row 19: beta_eta = 4 alpha0 = 2.8 deg zeta = 0.003: AR 33 64.42 ft/s l1 -3.6e-2 and AR 40 56.13 ft/s l1 -5.4e-2") {
+  const auto ar33 = hopf_l1(modes(2, "quasi_steady_theodorsen"), {{"alpha0_deg", 2.8}, {"zeta", 0.003}, {"beta_eta", 4.0}}, 10, 25);
+  CHECK(matches(ar33.V / kFt, 64.42, 2));
+  CHECK(std::abs(ar33.l1 - -3.6e-2) <= 0.05e-2);  // Spec gives 2 digits
+  const auto ar40 = hopf_l1(modes(2, "quasi_steady_theodorsen"),
+                            {{"alpha0_deg", 2.8}, {"zeta", 0.003}, {"beta_eta", 4.0}, {"L", 40 * 0.9144}}, 8, 25);
+  CHECK(matches(ar40.V / kFt, 56.13, 2));
+  CHECK(std::abs(ar40.l1 - -5.4e-2) <= 0.05e-2);
 }
 
 }  // TEST_SUITE
