@@ -12,6 +12,10 @@ namespace {
 double since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
+/// max over states of (max − min) over the nodes: the orbit's size.
+double amplitude(const Orbit& o) {
+  return (o.U.rowwise().maxCoeff() - o.U.rowwise().minCoeff()).maxCoeff();
+}
 /// Nearest non-trivial multiplier of `f` to z.
 int nearest(const FloquetResult& f, Complex z) {
   int best = -1;
@@ -274,6 +278,11 @@ bool PeriodicContinuer::advance() {
         ds_ = 0.1 * std::clamp(std::abs(s_.ds), s_.ds_min, s_.ds_max);
         continue;
       }
+      // Cycles that shrink onto an equilibrium end at a Hopf point: a regular end, not a failure.
+      if (max_amplitude_ > 0 && amplitude(cur_.orbit) < 1e-2 * max_amplitude_) {
+        stop(fmt::format("the orbit shrank onto an equilibrium (a Hopf point near p = {:.10g})", cur_.orbit.p), true);
+        return false;
+      }
       stop(fmt::format("step size fell below ds_min = {:g} at p = {:.10g}", s_.ds_min, cur_.orbit.p), false);
       return false;
     }
@@ -304,6 +313,7 @@ bool PeriodicContinuer::advance() {
     cur_ = std::move(*cand);
     reference_ = cur_.orbit;
     branch_.points.push_back(make_point(cur_));
+    max_amplitude_ = std::max(max_amplitude_, amplitude(cur_.orbit));
     ++steps_;
     if (s_.adapt_every > 0 && steps_ % s_.adapt_every == 0) {
       const Vec mesh = adapted_mesh(cur_.orbit, cur_.orbit.intervals());

@@ -12,6 +12,7 @@
 #include "aerobif/model_registry.hpp"
 #include "aerobif/plotting.hpp"
 #include "aerobif/progress.hpp"
+#include "aerobif/restart.hpp"
 #include "aerobif/run_directory.hpp"
 
 namespace aerobif {
@@ -77,17 +78,40 @@ int run_diagram(const DiagramOptions& opt) {
   if (const std::string bad = model.check_params(model.params); !bad.empty())
     throw InputError(spec.path, "model.parameters." + bad.substr(0, bad.find(':')),
                      bad.substr(bad.find(':') == std::string::npos ? 0 : bad.find(':') + 2));
-  const cont::Vec guess = start_vector(spec, model);
   const cont::Settings& settings = spec.continuation.settings;
   const std::string& pname = model.param_names[free];
   const std::string unit = model.unit_of(pname);
-
   cont::EquilibriumProblem prob(model.system, model.params, free);
-  cont::BranchStart start;
-  try {
-    start = cont::start_from_guess(prob, guess, settings);
-  } catch (const cont::StartError& e) {
-    throw InputError(spec.path, "continuation.start", e.what());
+
+  // Where the run starts: the case's start guess, or a labelled point of an earlier run.
+  std::optional<RestartPoint> restart;
+  std::vector<cont::BranchStart> eq_starts;
+  if (!opt.from.empty()) {
+    restart = read_restart_point(opt.from, model, pname);
+    if (restart->p < spec.continuation.lo || restart->p > spec.continuation.hi)
+      throw InputError(spec.path, "continuation.range",
+                       fmt::format("{} lies at {} = {:.10g}, outside the range", restart->label, pname, restart->p));
+    if (restart->kind == RestartPoint::Kind::equilibrium) {
+      // Both directions from the saved point, which is corrected at its parameter value first.
+      cont::Vec y(prob.n() + 1);
+      y << restart->u, restart->p;
+      const cont::NewtonResult nr = cont::newton_at_fixed_parameter(prob, y, settings);
+      if (!nr.converged)
+        throw InputError("--from", opt.from, fmt::format("Newton does not converge at the saved point ({})", nr.reason));
+      cont::Vec e = cont::Vec::Zero(prob.n() + 1), t;
+      e[prob.n()] = 1.0;
+      if (!cont::branch_tangent(prob, y, e, t))
+        throw InputError("--from", opt.from, "no tangent at the saved point (singular: restart from a nearby point)");
+      for (double dir : {1.0, -1.0})
+        eq_starts.push_back({y, dir * t, restart->label, restart->label, restart->type});
+    }
+  } else {
+    const cont::Vec guess = start_vector(spec, model);
+    try {
+      eq_starts.push_back(cont::start_from_guess(prob, guess, settings));
+    } catch (const cont::StartError& e) {
+      throw InputError(spec.path, "continuation.start", e.what());
+    }
   }
 
   // The input is sound: from here on results are written as they come.
@@ -97,6 +121,8 @@ int run_diagram(const DiagramOptions& opt) {
   Progress progress(opt.quiet);
   std::signal(SIGINT, on_sigint);
   cont::Labeler labels;
+  if (restart)
+    for (const auto& [type, ordinal] : restart->used_labels) labels.reserve(type, ordinal);
   cont::RunObserver observer;
   observer.on_point = [&](const cont::Branch& br) {
     dir.stream_points(br);
@@ -109,7 +135,14 @@ int run_diagram(const DiagramOptions& opt) {
     progress.message(line);
   };
   observer.interrupted = [] { return g_interrupted.load(); };
-  const cont::EquilibriumRun run = cont::run_equilibria(prob, settings, labels, start, 1, observer);
+  cont::EquilibriumRun run;
+  for (const cont::BranchStart& start : eq_starts) {
+    cont::EquilibriumRun part =
+        cont::run_equilibria(prob, settings, labels, start, static_cast<int>(run.branches.size()) + 1, observer);
+    run.complete = run.complete && part.complete;
+    for (auto& br : part.branches) run.branches.push_back(std::move(br));
+    if (g_interrupted) break;
+  }
   progress.finish();
   std::signal(SIGINT, SIG_DFL);
 
@@ -122,9 +155,10 @@ int run_diagram(const DiagramOptions& opt) {
   std::vector<cont::po::PeriodicBranch> lcos;
   dir.write_results(run.branches, lcos, run.complete, warnings);
 
-  // LCO branches from every Hopf point.
+  // LCO branches from every Hopf point (or from the restart's HB or orbit).
   bool complete = run.complete;
-  if (spec.periodic.enabled && !g_interrupted) {
+  const bool restart_lco = restart && restart->kind != RestartPoint::Kind::equilibrium;
+  if ((spec.periodic.enabled || restart_lco) && !g_interrupted) {
     LcoObserver lobs;
     lobs.on_point = [&](const cont::po::PeriodicBranch& br) {
       dir.stream_periodic(br);
@@ -137,13 +171,24 @@ int run_diagram(const DiagramOptions& opt) {
       dir.log(line);
       progress.message(line);
     };
-    lobs.on_branch_done = [&](const cont::po::PeriodicBranch& br) {
-      dir.finish_periodic(br);
-    };
+    lobs.on_branch_done = [&](const cont::po::PeriodicBranch& br) { dir.finish_periodic(br); };
     lobs.interrupted = [] { return g_interrupted.load(); };
     std::signal(SIGINT, on_sigint);
-    lcos = run_lco_branches(model, free, spec, run.branches, labels,
-                            static_cast<int>(run.branches.size()) + 1, lobs);
+    const int first_id = static_cast<int>(run.branches.size()) + 1;
+    try {
+      if (restart && restart->kind == RestartPoint::Kind::periodic) {
+        lcos = run_lco_from_orbit(model, free, spec, restart->orbit, restart->label, restart->type, labels,
+                                  first_id, lobs);
+      } else {
+        std::vector<HopfSeed> seeds = hopf_seeds(run.branches);
+        if (restart && restart->kind == RestartPoint::Kind::hopf)
+          seeds = {{restart->u, restart->p, restart->omega, restart->q, restart->label}};
+        lcos = run_lco_branches(model, free, spec, seeds, labels, first_id, lobs);
+      }
+    } catch (const std::runtime_error& e) {
+      warnings.push_back(fmt::format("no LCO branch: {}", e.what()));
+      complete = false;
+    }
     std::signal(SIGINT, SIG_DFL);
     progress.finish();
     for (const auto& br : lcos) {

@@ -10,6 +10,7 @@ struct DiagramOptions {
   std::string case_file;
   std::string out_dir;               ///< "" = runs/<case name>
   std::vector<std::string> set;      ///< --set NAME=VALUE
+  std::string from;                  ///< --from RUN_DIR/LABEL: restart from a labelled point
   bool quiet = false;
   bool plot = true;
   std::vector<std::string> argv;     ///< the command line, for manifest.toml

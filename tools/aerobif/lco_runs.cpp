@@ -21,50 +21,104 @@ cont::po::PeriodicSettings periodic_settings(const CaseSpec& spec) {
   return ps;
 }
 
+std::vector<HopfSeed> hopf_seeds(const std::vector<cont::Branch>& eq) {
+  std::vector<HopfSeed> out;
+  for (const cont::Branch& br : eq)
+    for (const cont::SpecialPoint& hb : br.special)
+      if (hb.type == cont::PointType::HB && hb.critical_vectors.cols() > 0)
+        out.push_back({hb.point.u, hb.point.p, hb.omega, hb.critical_vectors.col(0), hb.label});
+  return out;
+}
+
+namespace {
+/// Follows one periodic branch to its end, reporting as it goes; errors end the branch.
+cont::po::PeriodicBranch follow(cont::po::PeriodicContinuer& run, const LcoObserver& observer) {
+  std::size_t reported = 0;
+  auto report = [&] {
+    for (; reported < run.branch().special.size(); ++reported)
+      if (observer.on_special) observer.on_special(run.branch(), run.branch().special[reported]);
+  };
+  auto advance = [&] {
+    try {
+      return run.advance();
+    } catch (const std::exception& e) {
+      run.stop(fmt::format("error: {}", e.what()), false);
+      return false;
+    }
+  };
+  while (advance()) {
+    report();
+    if (observer.on_point) observer.on_point(run.branch());
+    if (observer.interrupted && observer.interrupted()) {
+      run.stop("interrupted", false);
+      break;
+    }
+  }
+  report();
+  return std::move(run).take_branch();
+}
+}  // namespace
+
 std::vector<cont::po::PeriodicBranch> run_lco_branches(const ModelInstance& model, int free,
                                                        const CaseSpec& spec,
-                                                       const std::vector<cont::Branch>& eq,
+                                                       const std::vector<HopfSeed>& seeds,
                                                        cont::Labeler& labels, int first_id,
                                                        const LcoObserver& observer) {
   std::vector<cont::po::PeriodicBranch> out;
   const cont::po::PeriodicSettings ps = periodic_settings(spec);
   int id = first_id;
-  for (const cont::Branch& br : eq)
-    for (const cont::SpecialPoint& hb : br.special) {
-      if (hb.type != cont::PointType::HB || hb.critical_vectors.cols() == 0) continue;
-      cont::Vec params = model.params;
-      params[free] = hb.point.p;
-      cont::po::PeriodicProblem prob(model.system, params, free, ps.ncol);
-      cont::po::PeriodicContinuer run(
-          prob, ps, labels,
-          cont::po::start_from_hopf(prob, hb.point.u, hb.point.p, hb.omega, hb.critical_vectors.col(0), ps, hb.label),
-          id++);
-      std::size_t reported = 0;
-      auto report = [&] {
-        for (; reported < run.branch().special.size(); ++reported)
-          if (observer.on_special) observer.on_special(run.branch(), run.branch().special[reported]);
-      };
-      auto advance = [&] {
-        try {
-          return run.advance();
-        } catch (const std::exception& e) {
-          run.stop(fmt::format("error: {}", e.what()), false);
-          return false;
-        }
-      };
-      while (advance()) {
-        report();
-        if (observer.on_point) observer.on_point(run.branch());
-        if (observer.interrupted && observer.interrupted()) {
-          run.stop("interrupted", false);
-          break;
-        }
-      }
-      report();
-      out.push_back(std::move(run).take_branch());
-      if (observer.on_branch_done) observer.on_branch_done(out.back());
-      if (observer.interrupted && observer.interrupted()) return out;
-    }
+  for (const HopfSeed& hb : seeds) {
+    cont::Vec params = model.params;
+    params[free] = hb.p;
+    cont::po::PeriodicProblem prob(model.system, params, free, ps.ncol);
+    cont::po::PeriodicContinuer run(prob, ps, labels,
+                                    cont::po::start_from_hopf(prob, hb.u, hb.p, hb.omega, hb.q, ps, hb.label), id++);
+    out.push_back(follow(run, observer));
+    if (observer.on_branch_done) observer.on_branch_done(out.back());
+    if (observer.interrupted && observer.interrupted()) break;
+  }
+  return out;
+}
+
+std::vector<cont::po::PeriodicBranch> run_lco_from_orbit(const ModelInstance& model, int free,
+                                                         const CaseSpec& spec,
+                                                         const cont::po::Orbit& orbit,
+                                                         const std::string& label,
+                                                         cont::PointType type,
+                                                         cont::Labeler& labels, int first_id,
+                                                         const LcoObserver& observer) {
+  std::vector<cont::po::PeriodicBranch> out;
+  cont::po::PeriodicSettings ps = periodic_settings(spec);
+  ps.ncol = orbit.m;
+  cont::Vec params = model.params;
+  params[free] = orbit.p;
+  cont::po::PeriodicProblem prob(model.system, params, free, ps.ncol);
+  // The tangent at the saved orbit, oriented towards increasing parameter.
+  cont::po::Orbit guess = orbit;
+  guess.U.setZero();
+  guess.T = 0.0;
+  guess.p = 1.0;
+  cont::po::Orbit tangent;
+  cont::po::FloquetResult fl;
+  if (!prob.tangent_and_floquet(orbit, orbit, guess, tangent, fl))
+    throw std::runtime_error("no tangent at the saved orbit " + label + " (singular collocation system)");
+  int id = first_id;
+  for (double dir : {1.0, -1.0}) {
+    cont::po::PeriodicStart st;
+    st.orbit = orbit;
+    st.tangent = tangent;
+    st.tangent.U *= dir;
+    st.tangent.T *= dir;
+    st.tangent.p *= dir;
+    st.reference = orbit;
+    st.from = label;
+    st.start_label = label;
+    st.start_type = type;
+    cont::po::PeriodicContinuer run(prob, ps, labels, st, id++);
+    out.push_back(follow(run, observer));
+    if (observer.on_branch_done) observer.on_branch_done(out.back());
+    if (observer.interrupted && observer.interrupted()) break;
+  }
   return out;
 }
 

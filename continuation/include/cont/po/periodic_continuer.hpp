@@ -86,6 +86,7 @@ class PeriodicContinuer {
   double period_limit_;
   int steps_ = 0;
   int first_step_tries_ = 0;
+  double max_amplitude_ = 0.0;  ///< largest orbit amplitude seen on the branch
   bool finished_ = false;
 };
 
