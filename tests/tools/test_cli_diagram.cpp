@@ -37,8 +37,20 @@ TEST_CASE("diagram on the Brusselator: diagram.json - CSVs - manifest and plot")
   CHECK(doc["parameter"] == "b");
   CHECK(doc["states"] == json({"x", "y"}));
   CHECK(doc["status"] == "complete");
-  REQUIRE(doc["branches"].size() == 1);
+  REQUIRE(doc["branches"].size() == 2);  // the equilibria, then the LCO branch from HB1
   const json& br = doc["branches"][0];
+  const json& lco = doc["branches"][1];
+  CHECK(lco["kind"] == "periodic");
+  CHECK(lco["from"] == "HB1");
+  for (const json& pt : lco["points"]) {
+    CHECK(pt.contains("period"));
+    CHECK(pt["min"].size() == 2);
+    CHECK(pt["max"].size() == 2);
+    CHECK(pt["multipliers_abs"].size() == 2);
+    CHECK(pt["stable"] == true);  // supercritical: the LCOs are stable
+  }
+  // Born at the Hopf point with the period 2π/ω = 2π.
+  CHECK(lco["points"][0]["period"].get<double>() == doctest::Approx(2 * M_PI).epsilon(1e-6));
   CHECK(br["id"] == 1);
   CHECK(br["kind"] == "equilibrium");
   CHECK(br["from"] == "start");
