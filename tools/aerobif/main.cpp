@@ -30,6 +30,9 @@ int main(int argc, char** argv) {
   dg->add_option("--set", diagram.set,
                  "override NAME=VALUE: a model parameter (e.g. V=20) or a dotted case-file key "
                  "(e.g. continuation.ds=0.01); repeatable");
+  dg->add_option("--from", diagram.from,
+                 "restart from a labelled point of an earlier run, RUN_DIR/LABEL (e.g. runs/hgw-fig7a/HB1: "
+                 "its LCO branch; LPC1: that LCO branch both ways; UZ1 on equilibria: both ways)");
   dg->add_flag("--quiet,-q", diagram.quiet, "no progress and no summary on the terminal");
   bool no_plot = false;
   dg->add_flag("--no-plot", no_plot, "write the data only, no diagram.png/svg");
@@ -61,6 +64,8 @@ int main(int argc, char** argv) {
                  "plotted quantity: a state, a monitor, or 'norm' (default: the run's)");
   pl->add_option("--units", plot.units, "si | imperial (speeds in ft/s, lengths in ft)")
       ->check(CLI::IsMember({"si", "imperial"}));
+  pl->add_option("--orbit", plot.orbit,
+                 "draw the orbit of this label (e.g. LPC1): time series over a period and phase portrait");
 
   try {
     app.parse(argc, argv);
