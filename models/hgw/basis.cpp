@@ -51,12 +51,14 @@ ModalBasis make_modal_basis(int nv, int nw, int nphi, int ng) {
         for (int k = 0; k < ngf; ++k) S(j, k) += B.w[g] * F[g * nf + j] * G[g * ngf + k];
     return S;
   };
-  B.XX = gram(B.X, nb, B.X, nb);
-  B.XsXs = gram(B.Xs, nb, B.Xs, nb);
-  B.XssXss = gram(B.Xss, nb, B.Xss, nb);
+  // Self-products are symmetrised: (w·F_j)·F_k and (w·F_k)·F_j round differently.
+  auto sym = [](const Eigen::MatrixXd& S) -> Eigen::MatrixXd { return 0.5 * (S + S.transpose()); };
+  B.XX = sym(gram(B.X, nb, B.X, nb));
+  B.XsXs = sym(gram(B.Xs, nb, B.Xs, nb));
+  B.XssXss = sym(gram(B.Xss, nb, B.Xss, nb));
   B.XP = gram(B.X, nb, B.P, nphi);
-  B.PP = gram(B.P, nphi, B.P, nphi);
-  B.PsPs = gram(B.Ps, nphi, B.Ps, nphi);
+  B.PP = sym(gram(B.P, nphi, B.P, nphi));
+  B.PsPs = sym(gram(B.Ps, nphi, B.Ps, nphi));
   B.X_mid.resize(nb);
   B.X_tip.resize(nb);
   B.P_tip.resize(nphi);
