@@ -1,7 +1,8 @@
 // Forward-mode automatic differentiation with K tangent directions at once ("vector mode").
 //
 // A Dual<K> carries a value and K directional derivatives; evaluating f on x + Σ_j ε_j e_j gives
-// f and the K columns J e_j in one pass. HgwModel::jacobian seeds K = 8 columns per pass.
+// f and the K columns J e_j in one pass. HgwModel::jacobian seeds K = 12 columns per pass (one
+// pass for the 12 states of 2+2+2 modes, two for 3+3+3 and 4+4+4).
 // Only the operations the HGW right-hand side needs are provided (+ − × ÷, sqrt, atan2).
 #pragma once
 #include <array>

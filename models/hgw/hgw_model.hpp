@@ -92,7 +92,7 @@ class HgwModel {
   /// ẋ = f(x, p) = [q̇; M(q)⁻¹(Q − h − ∂U/∂q − Cq̇)].
   void rhs(const Eigen::Ref<const Eigen::VectorXd>& x, const Eigen::Ref<const Eigen::VectorXd>& p,
            Eigen::Ref<Eigen::VectorXd> f) const;
-  /// J = ∂f/∂x (dim × dim), exact: forward-mode AD (Dual<8>, 8 columns per pass).
+  /// J = ∂f/∂x (dim × dim), exact: forward-mode AD (Dual<12>, 12 columns per pass).
   void jacobian(const Eigen::Ref<const Eigen::VectorXd>& x, const Eigen::Ref<const Eigen::VectorXd>& p,
                 Eigen::Ref<Eigen::MatrixXd> J) const;
   /// D²_x f(x)[a, b], exact: Taylor<2> along a ± b, B(a,b) = (D²f[a+b] − D²f[a−b])/4.
@@ -135,7 +135,7 @@ class HgwModel {
   double alpha0_rad(const Eigen::Ref<const Eigen::VectorXd>& p) const;
 
  private:
-  static constexpr int kDualWidth = 8;
+  static constexpr int kDualWidth = 12;
   using D8 = Dual<kDualWidth>;
 
   const ParamCache& cache(const Eigen::Ref<const Eigen::VectorXd>& p) const;

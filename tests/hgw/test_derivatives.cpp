@@ -113,8 +113,8 @@ TEST_CASE("exact derivatives match finite differences: quasi_steady_theodorsen")
 TEST_CASE("exact derivatives match finite differences: relative_wind") { check_variant("relative_wind"); }
 TEST_CASE("exact derivatives match finite differences: qs0") { check_variant("qs0"); }
 
-TEST_CASE("jacobian is exact for 3+3+3 modes too (three AD passes of 8 columns)") {
-  // 18 states = 8 + 8 + 2 seeded columns: checks the chunking of the forward-mode passes.
+TEST_CASE("jacobian is exact for 3+3+3 modes too (two AD passes of 12 and 6 columns)") {
+  // 18 states = 12 + 6 seeded columns: checks the chunking of the forward-mode passes.
   HgwModel m(Options{.modes_v = 3, .modes_w = 3, .modes_phi = 3});
   Eigen::VectorXd p = m.default_params();
   set(m, p, "V", 15.0);
