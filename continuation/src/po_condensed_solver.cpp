@@ -69,11 +69,31 @@ ReducedRow reduce_row(const BorderRow& row, const std::vector<CondensedInterval>
 }
 }  // namespace
 
+struct CondensedSolver::Impl {
+  int N = -1, n = -1;
+  Eigen::SparseMatrix<double> A;
+  Eigen::SparseLU<Eigen::SparseMatrix<double>, Eigen::COLAMDOrdering<int>> lu;
+  std::vector<Eigen::Triplet<double>> trip;
+};
+
+CondensedSolver::CondensedSolver() : impl_(std::make_unique<Impl>()) {}
+CondensedSolver::~CondensedSolver() = default;
+CondensedSolver::CondensedSolver(CondensedSolver&&) noexcept = default;
+CondensedSolver& CondensedSolver::operator=(CondensedSolver&&) noexcept = default;
+
 Vec solve_condensed(const std::vector<CondensedInterval>& cond, const Vec& per_rhs,
                     const BorderRow& row1, const BorderRow& row2, int n, int m) {
+  CondensedSolver solver;
+  return solver.solve(cond, per_rhs, row1, row2, n, m);
+}
+
+Vec CondensedSolver::solve(const std::vector<CondensedInterval>& cond, const Vec& per_rhs,
+                           const BorderRow& row1, const BorderRow& row2, int n, int m) {
+  Impl& I = *impl_;
   const int N = static_cast<int>(cond.size());
   const int size = n * (N + 1) + 2, iT = n * (N + 1), ip = iT + 1;
-  std::vector<Eigen::Triplet<double>> trip;
+  std::vector<Eigen::Triplet<double>>& trip = I.trip;
+  trip.clear();
   trip.reserve(static_cast<std::size_t>(N) * (2 * n * n + 2 * n) + 2 * n + 2 * size);
   Vec rhs(size);
   for (int j = 0; j < N; ++j) {
@@ -97,21 +117,25 @@ Vec solve_condensed(const std::vector<CondensedInterval>& cond, const Vec& per_r
   int row_index = iT;
   for (const BorderRow* br : {&row1, &row2}) {
     const ReducedRow rr = reduce_row(*br, cond, n, m);
+    // Every entry, zeros included, so that the pattern never changes.
     for (int j = 0; j <= N; ++j)
-      for (int q = 0; q < n; ++q)
-        if (rr.W(q, j) != 0.0) trip.emplace_back(row_index, j * n + q, rr.W(q, j));
+      for (int q = 0; q < n; ++q) trip.emplace_back(row_index, j * n + q, rr.W(q, j));
     trip.emplace_back(row_index, iT, rr.wT);
     trip.emplace_back(row_index, ip, rr.wp);
     rhs[row_index] = rr.rhs;
     ++row_index;
   }
-  Eigen::SparseMatrix<double> A(size, size);
-  A.setFromTriplets(trip.begin(), trip.end());
-  Eigen::SparseLU<Eigen::SparseMatrix<double>, Eigen::COLAMDOrdering<int>> lu;
-  lu.compute(A);
-  if (lu.info() != Eigen::Success) return Vec();
-  const Vec mesh_sol = lu.solve(rhs);
-  if (lu.info() != Eigen::Success || !mesh_sol.allFinite()) return Vec();
+  I.A.resize(size, size);
+  I.A.setFromTriplets(trip.begin(), trip.end());
+  if (I.N != N || I.n != n) {
+    I.lu.analyzePattern(I.A);
+    I.N = N;
+    I.n = n;
+  }
+  I.lu.factorize(I.A);
+  if (I.lu.info() != Eigen::Success) return Vec();
+  const Vec mesh_sol = I.lu.solve(rhs);
+  if (I.lu.info() != Eigen::Success || !mesh_sol.allFinite()) return Vec();
 
   // Back-substitute the interior node values.
   const int nodes = N * m + 1;

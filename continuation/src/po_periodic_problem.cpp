@@ -35,13 +35,12 @@ std::vector<IntervalBlocks> PeriodicProblem::linearize(const Orbit& o, bool homo
       system_->rhs(x, par, f);
       system_->jacobian(x, par, J);
       system_->param_derivative(x, par, free_, fp);
-      const auto rows = Eigen::seqN(i * n, n);
       for (int k = 0; k <= m; ++k) {
-        Mat blk = -o.T * cs.L(i, k) * J;
+        // ∂/∂u_{j,k} of ℓ'_k/h·u − T f(Σ ℓ_k u): written in place, no temporaries.
+        auto blk = k == 0 ? b.Ja.block(i * n, 0, n, n)
+                          : k == m ? b.Jb.block(i * n, 0, n, n) : b.Jc.block(i * n, (k - 1) * n, n, n);
+        blk.noalias() = (-o.T * cs.L(i, k)) * J;
         blk.diagonal().array() += cs.D(i, k) / h;
-        if (k == 0) b.Ja(rows, Eigen::all) = blk;
-        else if (k == m) b.Jb(rows, Eigen::all) = blk;
-        else b.Jc(rows, Eigen::seqN((k - 1) * n, n)) = blk;
       }
       b.JT.segment(i * n, n) = -f;
       b.Jp.segment(i * n, n) = -o.T * fp;
@@ -100,7 +99,7 @@ CorrectorResult PeriodicProblem::correct(Orbit& o, const Orbit& reference, const
     palc.wp = tangent.p;
     palc.rhs = -((palc.W.array() * (o.U - plane.U).array()).sum() + (o.T - plane.T) * tangent.T +
                  (o.p - plane.p) * tangent.p);
-    const Vec d = solve_condensed(cond, per, phase, palc, n, o.m);
+    const Vec d = solver_.solve(cond, per, phase, palc, n, o.m);
     if (d.size() == 0) {
       res.reason = "singular collocation system";
       return res;
@@ -150,7 +149,7 @@ bool PeriodicProblem::tangent_and_floquet(const Orbit& o, const Orbit& reference
   last.wT = previous.T;
   last.wp = previous.p;
   last.rhs = 1.0;
-  const Vec d = solve_condensed(cond, Vec::Zero(n), phase, last, n, o.m);
+  const Vec d = solver_.solve(cond, Vec::Zero(n), phase, last, n, o.m);
   if (d.size() == 0) return false;
   tangent = o;
   tangent.unflatten(d);

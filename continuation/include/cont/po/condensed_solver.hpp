@@ -8,6 +8,7 @@
 // system (N·n + n + 2 unknowns) has nonzeros linear in N, and so has its LU. The condensed
 // blocks also give the Floquet multipliers (floquet.hpp).
 #pragma once
+#include <memory>
 #include <vector>
 
 #include "cont/po/collocation.hpp"
@@ -40,6 +41,23 @@ std::vector<CondensedInterval> condense(const std::vector<IntervalBlocks>& block
 
 /// Solves the full system: interval equations, periodicity Δu_0 − Δu_N = per_rhs, and two border
 /// rows. Returns Δ as [vec(ΔU); ΔT; Δp]; empty when the reduced matrix is singular.
+/// The sparsity pattern depends only on (N, n): its symbolic analysis (COLAMD ordering) is done
+/// once per mesh size and reused for every later solve.
+class CondensedSolver {
+ public:
+  CondensedSolver();
+  ~CondensedSolver();
+  CondensedSolver(CondensedSolver&&) noexcept;
+  CondensedSolver& operator=(CondensedSolver&&) noexcept;
+  Vec solve(const std::vector<CondensedInterval>& cond, const Vec& per_rhs, const BorderRow& row1,
+            const BorderRow& row2, int n, int m);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+/// One-off solve (a fresh CondensedSolver).
 Vec solve_condensed(const std::vector<CondensedInterval>& cond, const Vec& per_rhs,
                     const BorderRow& row1, const BorderRow& row2, int n, int m);
 

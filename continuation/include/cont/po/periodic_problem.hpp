@@ -63,6 +63,7 @@ class PeriodicProblem {
   int free_;
   CollocationScheme scheme_;
   mutable Vec scratch_;
+  mutable CondensedSolver solver_;
 };
 
 /// o + s·t (U, T, p), on o's mesh.
