@@ -45,9 +45,15 @@ HgwModel::HgwModel(const Options& o) : options_(o) {
   for (int pass = 0; pass < 2; ++pass) {
     const std::string pre = pass == 0 ? "q_" : "dq_";
     const std::string lin = pass == 0 ? "m" : "m/s", ang = pass == 0 ? "rad" : "rad/s";
-    for (int i = 1; i <= o.modes_v; ++i) state_names_.push_back(pre + "v" + std::to_string(i)), state_units_.push_back(lin);
-    for (int i = 1; i <= o.modes_w; ++i) state_names_.push_back(pre + "w" + std::to_string(i)), state_units_.push_back(lin);
-    for (int i = 1; i <= o.modes_phi; ++i) state_names_.push_back(pre + "phi" + std::to_string(i)), state_units_.push_back(ang);
+    auto add = [&](const char* field, int count, const std::string& unit) {
+      for (int i = 1; i <= count; ++i) {
+        state_names_.push_back(pre + field + std::to_string(i));
+        state_units_.push_back(unit);
+      }
+    };
+    add("v", o.modes_v, lin);
+    add("w", o.modes_w, lin);
+    add("phi", o.modes_phi, ang);
   }
 }
 
@@ -82,7 +88,10 @@ void HgwModel::monitors(const Eigen::Ref<const Eigen::VectorXd>& x, const Eigen:
                         Eigen::Ref<Eigen::VectorXd> out) const {
   const int nv = basis_.nv, nw = basis_.nw, np = basis_.nphi;
   double vm = 0, vt = 0, wt = 0, pt = 0;
-  for (int j = 0; j < nv; ++j) vm += basis_.X_mid[j] * x[j], vt += basis_.X_tip[j] * x[j];
+  for (int j = 0; j < nv; ++j) {
+    vm += basis_.X_mid[j] * x[j];
+    vt += basis_.X_tip[j] * x[j];
+  }
   for (int j = 0; j < nw; ++j) wt += basis_.X_tip[j] * x[nv + j];
   for (int i = 0; i < np; ++i) pt += basis_.P_tip[i] * x[nv + nw + i];
   out[0] = vm;
@@ -184,10 +193,10 @@ void HgwModel::jacobian(const Eigen::Ref<const Eigen::VectorXd>& x, const Eigen:
   J.topRightCorner(n, n).setIdentity();
   dual_x_.resize(N);
   dual_out_.resize(n);
-  Workspace<D8>& ws = workspace<D8>();
+  Workspace<DualJ>& ws = workspace<DualJ>();
   for (int c0 = 0; c0 < N; c0 += kDualWidth) {
     for (int i = 0; i < N; ++i) {
-      dual_x_[i] = D8(x[i]);
+      dual_x_[i] = DualJ(x[i]);
       const int k = i - c0;
       if (k >= 0 && k < kDualWidth) dual_x_[i].d[k] = 1.0;
     }

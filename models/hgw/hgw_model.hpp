@@ -136,7 +136,7 @@ class HgwModel {
 
  private:
   static constexpr int kDualWidth = 12;
-  using D8 = Dual<kDualWidth>;
+  using DualJ = Dual<kDualWidth>;
 
   const ParamCache& cache(const Eigen::Ref<const Eigen::VectorXd>& p) const;
   template <class S>
@@ -156,9 +156,9 @@ class HgwModel {
 
   mutable ParamCache cache_;
   mutable bool cache_valid_ = false;
-  mutable std::tuple<Workspace<double>, Workspace<D8>, Workspace<Taylor<2>>, Workspace<Taylor<3>>>
+  mutable std::tuple<Workspace<double>, Workspace<DualJ>, Workspace<Taylor<2>>, Workspace<Taylor<3>>>
       workspaces_;
-  mutable std::vector<D8> dual_x_, dual_out_;
+  mutable std::vector<DualJ> dual_x_, dual_out_;
 };
 
 }  // namespace models::hgw

@@ -1,11 +1,11 @@
 // Helpers shared by the HGW tests: an independent linear-stability analysis that needs no
 // continuation engine. Equilibria by Newton with the model's exact Jacobian; stability from the
-// eigenvalues of that Jacobian; Hopf points by bisection on the largest real part.
+// eigenvalues of that Jacobian; Hopf points by bisection on the largest real part; the first
+// Lyapunov coefficient from the exact second and third derivatives (Kuznetsov's formula).
 #pragma once
 #include <Eigen/Dense>
 #include <cmath>
 #include <complex>
-#include <functional>
 #include <stdexcept>
 
 #include "models/hgw/hgw_model.hpp"
@@ -22,15 +22,14 @@ inline void set(const HgwModel& m, Eigen::VectorXd& p, const char* name, double 
   p[i] = value;
 }
 
-/// Newton on f(x, p) = 0 from x (modified in place); returns the final residual norm.
+/// Newton on f(x, p) = 0 from x (modified in place) with the exact Jacobian; returns the final
+/// residual norm.
 inline double equilibrium(const HgwModel& m, const Eigen::VectorXd& p, Eigen::VectorXd& x, int max_it = 50) {
   const int n = m.dim();
   Eigen::VectorXd f(n);
   Eigen::MatrixXd J(n, n);
-  double res = 0;
   for (int it = 0; it < max_it; ++it) {
     m.rhs(x, p, f);
-    res = f.norm();
     m.jacobian(x, p, J);
     const Eigen::VectorXd dx = J.partialPivLu().solve(f);
     x -= dx;
@@ -77,7 +76,7 @@ inline int critical_index(const HgwModel& m, const Eigen::EigenSolver<Eigen::Mat
   return best;
 }
 
-/// Equilibrium at speed V, continued from x (natural-parameter steps from V_from if given).
+/// Equilibrium at speed V by Newton from the guess x (callers step V in small increments).
 inline Eigen::VectorXd equilibrium_at(const HgwModel& m, Eigen::VectorXd p, double V, Eigen::VectorXd x) {
   set(m, p, "V", V);
   const double r = equilibrium(m, p, x);
@@ -167,8 +166,7 @@ inline double first_lyapunov(const HgwModel& m, const Eigen::VectorXd& p, const 
   Eigen::MatrixXd A(N, N);
   m.jacobian(x, p, A);
   Eigen::EigenSolver<Eigen::MatrixXd> es(A), est(A.transpose());
-  // The critical pair: the eigenvalue with Im > 0 nearest the imaginary axis... among those
-  // with the largest real part (at a Hopf point located by bisection, Re λ ≈ 0).
+  // The critical eigenvalue: Im > 0 and the largest real part (≈ 0 at a located Hopf point).
   int iq = -1;
   for (int i = 0; i < N; ++i)
     if (es.eigenvalues()[i].imag() > 0 && (iq < 0 || es.eigenvalues()[i].real() > es.eigenvalues()[iq].real())) iq = i;
