@@ -3,7 +3,8 @@
 // are tiny): the chain A_j u_j + B_j u_{j+1} = 0 is reduced by successive orthogonal (QR)
 // eliminations of u_1 … u_{N−1} to P u_0 + S u_N = 0, and the multipliers are the generalised
 // eigenvalues of u_N = μ u_0, i.e. of the pencil (P, −S) (Fairgrieve & Jepson, "O.K. Floquet
-// multipliers", SIAM J. Numer. Anal. 28, 1991; AUTO's FLOWKM).
+// multipliers", SIAM J. Numer. Anal. 28, 1991; AUTO's FLOWKM). S is well conditioned in
+// practice, so the pencil is solved as the eigenproblem of −S⁻¹P (QZ only if S is singular).
 #pragma once
 #include <vector>
 
