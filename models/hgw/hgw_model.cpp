@@ -150,12 +150,21 @@ const ParamCache& HgwModel::cache(const Eigen::Ref<const Eigen::VectorXd>& p) co
   cache_valid_ = false;
   cache_.p = p;
   cache_.R = resolve(p, options_.trim, options_.atmosphere == "isa");
+  // The structural mass and the damping matrix (an eigen-decomposition) do not depend on the
+  // flight condition: keep them while only V, α0, ρ, … change — which is every Newton iteration
+  // of a continuation in V, and every finite-difference step in V.
+  Eigen::VectorXd key = p;
+  for (int i : {kV, kAlpha0Deg, kRho, kAltitude, kCLa, kAlphaSDeg, kCD0, kCD2, kWEff}) key[i] = 0.0;
+  const bool structure_known = structure_valid_ && structure_key_ == key;
   Eigen::MatrixXd Ma;
-  fill_structural_mass(cache_.R, cache_.M_lin);
+  if (!structure_known) fill_structural_mass(cache_.R, structure_mass_);
+  cache_.M_lin = structure_mass_;
   fill_added_mass(cache_.R, Ma);
   cache_.M_lin += Ma;
   cache_.damped = cache_.R.zeta > 0.0;
-  if (cache_.damped) {
+  if (structure_known) {
+    // cache_.C still holds the damping of this structure
+  } else if (cache_.damped) {
     // C = M₀ Φ diag(2ζω) Φᵀ M₀ with the in-vacuo (structural) M₀: in the modal coordinates of the
     // undamped structure this is exactly diag(2ζω_k), the usual meaning of "modal damping ζ".
     const LinearModes lm = modes_of(cache_.R);
@@ -166,6 +175,8 @@ const ParamCache& HgwModel::cache(const Eigen::Ref<const Eigen::VectorXd>& p) co
   } else {
     cache_.C.setZero(nq_, nq_);
   }
+  structure_key_ = key;
+  structure_valid_ = true;
   cache_valid_ = true;
   return cache_;
 }

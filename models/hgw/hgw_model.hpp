@@ -156,6 +156,10 @@ class HgwModel {
 
   mutable ParamCache cache_;
   mutable bool cache_valid_ = false;
+  /// Second-level cache: structural mass and damping, keyed on the structural parameters only.
+  mutable Eigen::VectorXd structure_key_;
+  mutable Eigen::MatrixXd structure_mass_;
+  mutable bool structure_valid_ = false;
   mutable std::tuple<Workspace<double>, Workspace<DualJ>, Workspace<Taylor<2>>, Workspace<Taylor<3>>>
       workspaces_;
   mutable std::vector<DualJ> dual_x_, dual_out_;
