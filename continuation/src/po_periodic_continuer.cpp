@@ -186,7 +186,11 @@ void PeriodicContinuer::handle_events(const Candidate& c0, const Candidate& c1, 
     lpc = true;
   }
   const double ftol = s_.floquet_tolerance;
-  if (c0.floquet.ok && c1.floquet.ok) {
+  // Multipliers are trusted only where the trivial one is accurate: near a homoclinic orbit
+  // they span 1e±30 and a count change there is round-off, not a bifurcation.
+  constexpr double kTrustTrivial = 1e-3;
+  if (c0.floquet.ok && c1.floquet.ok && c0.floquet.trivial_error < kTrustTrivial &&
+      c1.floquet.trivial_error < kTrustTrivial) {
     const int n0 = count_unstable_multipliers(c0.floquet, ftol), n1 = count_unstable_multipliers(c1.floquet, ftol);
     if (n0 != n1 && std::abs(n1 - n0) <= 2) {
       // The crossing multiplier: at the end where it is outside the unit circle, the
