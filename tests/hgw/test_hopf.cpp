@@ -12,6 +12,7 @@
 #include <numbers>
 
 #include "models/hgw/atmosphere.hpp"
+#include "models/hgw/linear_flutter.hpp"
 #include "tests/hgw/hgw_test_support.hpp"
 
 using models::hgw::HgwModel;
@@ -57,67 +58,16 @@ hgw_test::HopfPoint hopf(const Options& o, std::initializer_list<std::pair<const
   return hgw_test::hopf_in_V(m, p, V_lo, V_hi, track);
 }
 
-/// Classical k-method with Theodorsen's frequency-domain loads (Theodorsen 1935; Bisplinghoff,
-/// Ashley & Halfman §5-6), written independently of the model's time-domain aerodynamics: only
-/// the model's structural M₀, K and the span integrals of its modes are used. For harmonic motion
-/// at reduced frequency k = ωb/V (h = −v down, α = φ), the loads are ω² A(k) x, and
-/// K x (1 + ig) = ω² (M₀ + A(k)) x gives, for each k, Z = (1 + ig)/ω². Flutter: g = 0, found by
-/// bisection in k on the g of the second-lowest-frequency (torsion-like) branch.
+/// Classical k-method with Theodorsen's frequency-domain loads: the library's
+/// models::hgw::k_method_sweep (models/hgw/linear_flutter.hpp), written independently of the
+/// model's time-domain aerodynamics (only M₀, K and the span integrals of the modes are used).
 struct KMethod {
   double V, omega, k;
 };
 KMethod k_method(const HgwModel& m, const Eigen::VectorXd& p, bool full_theodorsen, double k_lo, double k_hi) {
-  using cd = std::complex<double>;
-  const cd I(0, 1);
-  const int nv = m.modes_v(), np = m.modes_phi(), op = nv + m.modes_w();
-  const double rho = p[m.param_index("rho")], b = p[m.param_index("b")], L = p[m.param_index("L")];
-  const double a = p[m.param_index("x_ea")] / b - 1;
-  const Eigen::MatrixXd M0 = m.structural_mass(p), K = m.stiffness(p);
-  const auto& B = m.basis();
-  auto theodorsen = [I](double k) {
-    const cd H1(std::cyl_bessel_j(1, k), -std::cyl_neumann(1, k)), H0(std::cyl_bessel_j(0, k), -std::cyl_neumann(0, k));
-    return H1 / (H1 + I * H0);
-  };
-  // Keep only v and φ (in-plane bending has no linear aerodynamic coupling at α0 = 0).
-  std::vector<int> idx;
-  for (int j = 0; j < nv; ++j) idx.push_back(j);
-  for (int i = 0; i < np; ++i) idx.push_back(op + i);
-  const int n = static_cast<int>(idx.size());
-  Eigen::MatrixXd Ms(n, n), Ks(n, n);
-  for (int r = 0; r < n; ++r)
-    for (int c = 0; c < n; ++c) Ms(r, c) = M0(idx[r], idx[c]), Ks(r, c) = K(idx[r], idx[c]);
-  auto eval = [&](double k, double& omega) {
-    const cd C = full_theodorsen ? theodorsen(k) : cd(1.0);
-    const double pr = std::numbers::pi * rho * b * b;
-    // Lift (up) and nose-up moment per unit span, divided by ω², on (v, φ) at one station.
-    const cd avv = pr * (1.0 - 2.0 * I * C / k);
-    const cd avp = pr * (b * a + I * b / k + 2.0 * C / k * (b / k + I * b * (0.5 - a)));
-    const cd apv = pr * (b * a - 2.0 * I * C / k * b * (a + 0.5));
-    const cd app = pr * (-(I * b * b / k) * (0.5 - a) + b * b * (0.125 + a * a) +
-                         2.0 * C / k * b * (a + 0.5) * (b / k + I * b * (0.5 - a)));
-    Eigen::MatrixXcd A(n, n);
-    A.topLeftCorner(nv, nv) = avv * L * B.XX.topLeftCorner(nv, nv);
-    A.topRightCorner(nv, np) = avp * L * B.XP.topRows(nv);
-    A.bottomLeftCorner(np, nv) = apv * L * B.XP.topRows(nv).transpose();
-    A.bottomRightCorner(np, np) = app * L * B.PP;
-    const Eigen::MatrixXcd G = Ks.cast<cd>().inverse() * (Ms.cast<cd>() + A);
-    const Eigen::VectorXcd Z = Eigen::ComplexEigenSolver<Eigen::MatrixXcd>(G, false).eigenvalues();
-    std::vector<std::pair<double, double>> branches;  // (ω, g), ascending ω
-    for (int i = 0; i < n; ++i) branches.push_back({1.0 / std::sqrt(Z[i].real()), Z[i].imag() / Z[i].real()});
-    std::sort(branches.begin(), branches.end());
-    omega = branches[1].first;
-    return branches[1].second;
-  };
-  double om = 0, glo = eval(k_lo, om);
-  for (int it = 0; it < 60; ++it) {
-    const double mid = 0.5 * (k_lo + k_hi), gm = eval(mid, om);
-    if ((gm > 0) == (glo > 0))
-      k_lo = mid, glo = gm;
-    else
-      k_hi = mid;
-  }
-  eval(k_lo, om);
-  return {om * b / k_lo, om, k_lo};
+  const auto s = models::hgw::k_method_sweep(m, p, models::hgw::linspace(k_lo, k_hi, 61), full_theodorsen);
+  if (!s.flutter.found) throw std::runtime_error("k-method: no flutter in the k range");
+  return {s.flutter.V, s.flutter.omega, s.flutter.k};
 }
 
 }  // namespace
@@ -228,7 +178,7 @@ TEST_CASE("row 6 and spec check: Goland k-method 136.0 m/s omega 70.1 k 0.471 - 
     CHECK(matches(full.k, 0.471, 3));
     const KMethod qs = k_method(m, p, false, 0.3, 2.0);
     // The time-domain linearisation of quasi_steady_theodorsen is Theodorsen with C = 1: the same
-    // flutter point as the independent k-method, to the bisection tolerances (1e-9 m/s; k to 1e-18).
+    // flutter point as the independent k-method, to the bisection tolerances (1e-9 m/s; k to 1e-10).
     set(m, p, "CD0", 0.0);  // no static drag bending: both analyses linearise about q = 0
     const auto h = hgw_test::hopf_in_V(m, p, 30, 100, hgw_test::Track::not_in_plane);
     CHECK(h.V == doctest::Approx(qs.V).epsilon(1e-9));
