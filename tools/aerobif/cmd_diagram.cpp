@@ -21,10 +21,19 @@ namespace {
 std::atomic<bool> g_interrupted{false};
 extern "C" void on_sigint(int) { g_interrupted = true; }
 
-std::string describe(const cont::SpecialPoint& sp, const std::string& pname, int branch) {
+std::string describe(const cont::SpecialPoint& sp, const std::string& pname, int branch,
+                     const ModelInstance* model = nullptr) {
   std::string s = fmt::format("{:<5} branch {:<2} {} = {:<14.10g}", sp.label, branch, pname, sp.point.p);
   if (sp.type == cont::PointType::HB)
     s += fmt::format(" omega = {:<11.7g} l1 = {:<11.4g} {}", sp.omega, sp.first_lyapunov, sp.criticality);
+  // Which mode goes unstable: the model's description of the critical eigenvector (for the wing,
+  // the shares of out-of-plane, in-plane and torsion motion).
+  if (model && model->describe_mode && sp.type == cont::PointType::HB && sp.critical_vectors.cols() > 0) {
+    std::string mode;
+    for (const auto& [k, v] : model->describe_mode(sp.critical_vectors.col(0)))
+      if (k.rfind("share_", 0) == 0) mode += fmt::format(" {} {:.1f}%", k.substr(6), 100 * v);
+    if (!mode.empty()) s += " mode:" + mode;
+  }
   if (sp.located == cont::Located::guess) s += " [location not converged]";
   if (!sp.note.empty()) s += " (" + sp.note + ")";
   return s;
@@ -130,7 +139,7 @@ int run_diagram(const DiagramOptions& opt) {
                                 pname, br.points.back().p, unit));
   };
   observer.on_special = [&](const cont::Branch& br, const cont::SpecialPoint& sp) {
-    const std::string line = describe(sp, pname, br.id);
+    const std::string line = describe(sp, pname, br.id, &model);
     dir.log(line);
     progress.message(line);
   };
@@ -204,7 +213,7 @@ int run_diagram(const DiagramOptions& opt) {
     fmt::print("{} equilibrium branch{} of {} in {}\n", run.branches.size(),
                run.branches.size() == 1 ? "" : "es", spec.name, dir.path().string());
     for (const cont::Branch& br : run.branches)
-      for (const cont::SpecialPoint& sp : br.special) fmt::print("  {}\n", describe(sp, pname, br.id));
+      for (const cont::SpecialPoint& sp : br.special) fmt::print("  {}\n", describe(sp, pname, br.id, &model));
     for (const auto& br : lcos) {
       fmt::print("  LCO branch {} from {}: {} points\n", br.id, br.from, br.points.size());
       for (const auto& sp : br.special) fmt::print("  {}\n", describe_periodic(sp, pname, br.id));
