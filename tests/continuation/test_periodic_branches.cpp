@@ -139,3 +139,49 @@ TEST_CASE("torus point NS at p = 0.3 where a complex pair leaves the unit circle
   CHECK(std::abs(ns[0]->multiplier) == doctest::Approx(1.0).epsilon(1e-5));
   CHECK(std::arg(ns[0]->multiplier) != doctest::Approx(0.0));
 }
+
+TEST_CASE("mesh refinement: the period error falls at the collocation order") {
+  // Brusselator (a = 1) LCO at b = 2.5 located as a UZ point for NTST = 5, 10, 20 (uniform
+  // mesh, NCOL = 2 so the error is far above round-off) against NTST = 160. Gauss collocation
+  // is superconvergent at the mesh points: the period converges like h^(2m) = h^4, so halving
+  // h divides the error by ~16; we require at least 12.
+  auto run_at = [](int ntst) {
+    auto sys = wrap(testproblems::Brusselator{});
+    Vec params(2);
+    params << 1.0, 1.0;
+    Settings s;
+    s.p_min = 1.0;
+    s.p_max = 3.0;
+    EquilibriumProblem eq(sys, params, 1);
+    Labeler labels;
+    Vec guess(2);
+    guess << 1.0, 1.0;
+    const auto run = run_equilibria(eq, s, labels, start_from_guess(eq, guess, s));
+    const SpecialPoint& hb = *run.branches[0].special_points(PointType::HB).at(0);
+    PeriodicSettings ps;
+    ps.ntst = ntst;
+    ps.ncol = 2;
+    ps.adapt_every = 0;
+    ps.ds = 0.05;
+    ps.ds_max = 0.1;
+    ps.p_min = 1.0;
+    ps.p_max = 3.0;
+    ps.at = {2.5};
+    PeriodicProblem prob(sys, params, 1, ps.ncol);
+    PeriodicContinuer pc(prob, ps, labels,
+                         start_from_hopf(prob, hb.point.u, hb.point.p, hb.omega, hb.critical_vectors.col(0), ps, hb.label), 2);
+    while (pc.advance()) {
+    }
+    for (const auto& sp : pc.branch().special)
+      if (sp.type == PointType::UZ) return sp.point.orbit.T;
+    return std::nan("");
+  };
+  const double ref = run_at(160);
+  const double e5 = std::abs(run_at(5) - ref), e10 = std::abs(run_at(10) - ref), e20 = std::abs(run_at(20) - ref);
+  CAPTURE(e5);
+  CAPTURE(e10);
+  CAPTURE(e20);
+  CHECK(e5 / e10 > 12.0);
+  CHECK(e10 / e20 > 12.0);
+  CHECK(e20 < 5e-4 * ref);  // NCOL = 2, NTST = 20 on an orbit of period ~7
+}
