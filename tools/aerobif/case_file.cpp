@@ -311,6 +311,36 @@ SimulateSpec read_simulate(const Reader& r, const toml::table& root, bool requir
 }
 // ---- end [simulate] -----------------------------------------------------------------------------
 
+// ---- [flutter] (aerobif flutter) ---------------------------------------------------------------
+FlutterSpec read_flutter(const Reader& r, const toml::table& root) {
+  FlutterSpec fl;
+  const toml::node* node = root.get("flutter");
+  if (!node) return fl;
+  fl.present = true;
+  const toml::table& t = r.table(*node, "flutter");
+  r.only_keys(t, "flutter", {"range", "points", "k_range"});
+  auto pair = [&](const char* key) -> std::optional<std::pair<double, double>> {
+    const toml::node* v = t.get(key);
+    if (!v) return std::nullopt;
+    const std::string k = std::string("flutter.") + key;
+    const toml::array& a = r.array(*v, k);
+    if (a.size() != 2) r.fail(k, "expected two numbers [lo, hi]");
+    const double lo = r.number(a[0], k + "[0]"), hi = r.number(a[1], k + "[1]");
+    if (!(lo > 0)) r.fail(k, "lower end must be > 0");
+    if (!(lo < hi)) r.fail(k, "empty range: need lo < hi");
+    return std::pair{lo, hi};
+  };
+  fl.range = pair("range");
+  fl.k_range = pair("k_range");
+  if (auto v = t.get("points")) {
+    const long n = r.integer(*v, "flutter.points");
+    if (n < 2 || n > 100000) r.fail("flutter.points", "must lie in [2, 100000]");
+    fl.points = static_cast<int>(n);
+  }
+  return fl;
+}
+// ---- end [flutter] -----------------------------------------------------------------------------
+
 }  // namespace
 
 CaseSpec read_case_file(const std::string& path, const std::vector<std::string>& overrides,
@@ -328,12 +358,13 @@ CaseSpec read_case_file(const std::string& path, const std::vector<std::string>&
   }
   for (const std::string& o : overrides) apply_override(root, o, spec);
   const Reader r(path);
-  r.only_keys(root, "", {"model", "continuation", "plot", "simulate"});
+  r.only_keys(root, "", {"model", "continuation", "plot", "simulate", "flutter"});
   spec.model = read_model(r, root);
   spec.has_continuation = use == CaseUse::diagram || root.get("continuation") != nullptr;
   if (spec.has_continuation) spec.continuation = read_continuation(r, root, spec.periodic);
   spec.plot = read_plot(r, root);
   spec.simulate = read_simulate(r, root, use == CaseUse::simulate);
+  spec.flutter = read_flutter(r, root);  // [flutter]
   return spec;
 }
 

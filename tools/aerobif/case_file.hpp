@@ -65,8 +65,18 @@ struct SimulateSpec {
   long max_steps = 1'000'000;  ///< budget of internal steps over the run
 };
 /// What a case file is read for: `diagram` needs [continuation]; `simulate` needs [simulate].
-enum class CaseUse { diagram, simulate };
+enum class CaseUse { diagram, simulate, flutter };
 // ---- end [simulate] -----------------------------------------------------------------------------
+
+// ---- [flutter] (aerobif flutter) ---------------------------------------------------------------
+/// [flutter]: linear flutter analysis (`aerobif flutter`); every key optional.
+struct FlutterSpec {
+  bool present = false;
+  std::optional<std::pair<double, double>> range;    ///< speeds [V_lo, V_hi] (m/s), 0 < lo < hi
+  int points = 200;                                  ///< sweep points, 2 … 100000
+  std::optional<std::pair<double, double>> k_range;  ///< k-method reduced frequencies, 0 < lo < hi
+};
+// ---- end [flutter] -----------------------------------------------------------------------------
 
 struct CaseSpec {
   std::string path;  ///< the file as given
@@ -77,6 +87,7 @@ struct CaseSpec {
   PlotSpec plot;
   bool has_continuation = true;  ///< false only for CaseUse::simulate without [continuation]
   SimulateSpec simulate;         ///< [simulate]
+  FlutterSpec flutter;           ///< [flutter]
   /// Bare --set NAME=VALUE overrides: model parameters (checked against the model later).
   std::vector<std::string> set_parameters;
 };

@@ -1,6 +1,7 @@
 // aerobif — nonlinear aeroelastic stability of very flexible wings.
 //   aerobif diagram CASE.toml [--out DIR] [--set NAME=VALUE ...] [--quiet]
 //   aerobif simulate CASE.toml [--out DIR] [--set NAME=VALUE ...] [--quiet] [--no-plot]
+//   aerobif flutter CASE.toml [--out DIR] [--set ...] [--quiet] [--no-plot] [--method state_space|k] [--units si|imperial]
 //   aerobif list RUN_DIR
 //   aerobif plot RUN_DIR [--measure NAME] [--units si|imperial]
 // Exit codes: 0 complete, 1 internal error, 2 bad input, 3 partial result.
@@ -10,6 +11,7 @@
 #include "aerobif/cmd_diagram.hpp"
 #include "aerobif/cmd_inspect.hpp"
 #include "aerobif/cmd_simulate.hpp"
+#include "aerobif/cmd_flutter.hpp"  // flutter
 #include "aerobif/input_error.hpp"
 #include "aerobif/version.hpp"
 
@@ -53,6 +55,23 @@ int main(int argc, char** argv) {
   sm->add_flag("--no-plot", sim_no_plot, "write the data only, no simulation.png/svg");
   // ---- end simulate ----
 
+  // ---- flutter (cmd_flutter.hpp) ----
+  FlutterOptions flutter;
+  flutter.argv = diagram.argv;
+  auto* fl = app.add_subcommand("flutter", "Linear flutter analysis of an HGW case: V-g / V-f sweep with mode "
+                                           "tracking (state-space eigenvalues, or the Theodorsen k-method), "
+                                           "flutter speed refined, plots");
+  fl->add_option("case", flutter.case_file, "case file (TOML), optional [flutter] table")->required();
+  fl->add_option("--out", flutter.out_dir, "output directory (default: runs/<case name>-flutter)");
+  fl->add_option("--set", flutter.set, "override NAME=VALUE: a model parameter or a dotted key (e.g. flutter.points=400)");
+  fl->add_option("--method", flutter.method, "state_space (linearised model of the case) | k (Theodorsen k-method)")
+      ->default_val("state_space");
+  fl->add_option("--units", flutter.units, "plot speeds in si (m/s) or imperial (ft/s); default the case's [plot] units");
+  fl->add_flag("--quiet,-q", flutter.quiet, "no summary on the terminal");
+  bool fl_no_plot = false;
+  fl->add_flag("--no-plot", fl_no_plot, "write the data only, no vg/vf png/svg");
+  // ---- end flutter ----
+
   std::string list_dir;
   auto* ls = app.add_subcommand("list", "List the labelled points of a run directory");
   ls->add_option("run_dir", list_dir, "run directory")->required();
@@ -81,6 +100,10 @@ int main(int argc, char** argv) {
     if (*sm) {
       simulate.plot = !sim_no_plot;
       return run_simulate(simulate);
+    }
+    if (*fl) {  // flutter
+      flutter.plot = !fl_no_plot;
+      return run_flutter(flutter);
     }
     if (*ls) return run_list(list_dir);
     if (*pl) return run_plot(plot);
