@@ -175,8 +175,11 @@ struct TransverseCycle {
       return;
     }
     const double c = x / r, s = y / r, avg = 0.5 * (l1 + l2), dif = 0.5 * (l1 - l2);
-    f[2] = -0.5 * omega * b + (avg + dif * c) * a + dif * s * b;
-    f[3] = 0.5 * omega * a + dif * s * a + (avg - dif * c) * b;
+    // −(a² + b²)(a, b) saturates the doubled orbit: in the half-rotating frame ċ = diag(λ)c − |c|²c,
+    // so past p = 0.3 the period-2T orbit has transverse radius √(p − 0.3) exactly.
+    const double sat = a * a + b * b;
+    f[2] = -0.5 * omega * b + (avg + dif * c) * a + dif * s * b - sat * a;
+    f[3] = 0.5 * omega * a + dif * s * a + (avg - dif * c) * b - sat * b;
   }
 };
 }  // namespace testproblems

@@ -3,6 +3,7 @@
 #include <doctest/doctest.h>
 
 #include <cont/equilibrium_run.hpp>
+#include <cont/po/period_doubling.hpp>
 #include <cont/po/periodic_continuer.hpp>
 
 #include "problems.hpp"
@@ -184,4 +185,37 @@ TEST_CASE("mesh refinement: the period error falls at the collocation order") {
   CHECK(e5 / e10 > 12.0);
   CHECK(e10 / e20 > 12.0);
   CHECK(e20 < 5e-4 * ref);  // NCOL = 2, NTST = 20 on an orbit of period ~7
+}
+
+TEST_CASE("branch switching at PD onto the doubled orbit of transverse radius sqrt(p - 0.3)") {
+  Labeler labels;
+  const PeriodicBranch br = follow_unit_cycle(false, labels);
+  const PeriodicSpecialPoint* pd = nullptr;
+  for (const auto& sp : br.special)
+    if (sp.type == PointType::PD) pd = &sp;
+  REQUIRE(pd != nullptr);
+  testproblems::TransverseCycle tc;
+  Vec params(1);
+  params << 0.0;
+  PeriodicProblem prob(wrap(tc), params, 0, 4);
+  PeriodicSettings ps;
+  ps.ntst = 60;
+  ps.ds = 0.02;
+  ps.ds_max = 0.05;
+  ps.p_min = 0.0;
+  ps.p_max = 0.6;
+  PeriodicContinuer run(prob, ps, labels, start_from_period_doubling(prob, pd->point.orbit, pd->label), 2);
+  while (run.advance()) {
+  }
+  const PeriodicBranch& d = run.branch();
+  CHECK(d.from == pd->label);
+  REQUIRE(d.points.size() > 5);
+  CHECK(d.points.back().orbit.p == doctest::Approx(0.6).epsilon(1e-9));
+  for (std::size_t i = 1; i < d.points.size(); ++i) {
+    const Orbit& o = d.points[i].orbit;
+    CHECK(o.T == doctest::Approx(2 * M_PI).epsilon(1e-8));  // twice the period 2π/ω, ω = 2
+    const double r = std::hypot(o.U(2, 0), o.U(3, 0));
+    CHECK(r == doctest::Approx(std::sqrt(o.p - 0.3)).epsilon(1e-6));
+    CHECK(d.points[i].stable);  // the doubled orbit of a supercritical PD is stable
+  }
 }

@@ -1,6 +1,9 @@
 #include "aerobif/lco_runs.hpp"
 
+#include <deque>
 #include <fmt/format.h>
+
+#include <cont/po/period_doubling.hpp>
 
 namespace aerobif {
 
@@ -66,16 +69,35 @@ std::vector<cont::po::PeriodicBranch> run_lco_branches(const ModelInstance& mode
                                                        const LcoObserver& observer) {
   std::vector<cont::po::PeriodicBranch> out;
   const cont::po::PeriodicSettings ps = periodic_settings(spec);
+  cont::po::PeriodicProblem prob(model.system, model.params, free, ps.ncol);
+  // Work: the Hopf seeds, then the period-doubled branch at every PD found (two doublings deep:
+  // a cascade is reported, not followed to chaos).
+  struct Work {
+    std::optional<HopfSeed> hopf;
+    cont::po::Orbit pd_orbit;
+    std::string label;
+    int depth = 0;
+  };
+  std::deque<Work> work;
+  for (const HopfSeed& hb : seeds) work.push_back({hb, {}, hb.label, 0});
   int id = first_id;
-  for (const HopfSeed& hb : seeds) {
-    cont::Vec params = model.params;
-    params[free] = hb.p;
-    cont::po::PeriodicProblem prob(model.system, params, free, ps.ncol);
-    cont::po::PeriodicContinuer run(prob, ps, labels,
-                                    cont::po::start_from_hopf(prob, hb.u, hb.p, hb.omega, hb.q, ps, hb.label), id++);
+  while (!work.empty()) {
+    Work w = std::move(work.front());
+    work.pop_front();
+    cont::po::PeriodicStart start;
+    try {
+      start = w.hopf ? cont::po::start_from_hopf(prob, w.hopf->u, w.hopf->p, w.hopf->omega, w.hopf->q, ps, w.label)
+                     : cont::po::start_from_period_doubling(prob, w.pd_orbit, w.label);
+    } catch (const std::runtime_error&) {
+      continue;  // no multiplier near −1 at this PD after all: nothing to switch onto
+    }
+    cont::po::PeriodicContinuer run(prob, ps, labels, std::move(start), id++);
     out.push_back(follow(run, observer));
     if (observer.on_branch_done) observer.on_branch_done(out.back());
     if (observer.interrupted && observer.interrupted()) break;
+    if (w.depth < 2)
+      for (const auto& sp : out.back().special)
+        if (sp.type == cont::PointType::PD) work.push_back({std::nullopt, sp.point.orbit, sp.label, w.depth + 1});
   }
   return out;
 }
