@@ -1,0 +1,84 @@
+// `aerobif flutter`: an end-to-end run on an HGW case (2+2+2 modes; targets.md row 17) and the
+// error paths of the [flutter] table (one line "FILE: KEY: reason", exit 2, nothing written).
+#include <doctest/doctest.h>
+
+#include <nlohmann/json.hpp>
+
+#include "cli_harness.hpp"
+
+using clitest::Scratch;
+
+namespace {
+const std::string kCase = R"([model]
+builtin = "hgw"
+[model.parameters]
+zeta = 0.003
+[model.options]
+modes_v = 2
+modes_w = 2
+modes_phi = 2
+[continuation]
+parameter = "V"
+range = [10.0, 25.0]
+)";
+
+void expect_bad(const std::string& name, const std::string& flutter_table, std::initializer_list<const char*> fragments,
+                const std::string& extra = "") {
+  CAPTURE(name);
+  Scratch s("flutter-err-" + name);
+  s.write("case.toml", kCase + flutter_table);
+  const auto r = s.run("flutter case.toml --out run --quiet --no-plot " + extra);
+  CHECK(r.code == 2);
+  CHECK(clitest::line_count(r.err) == 1);
+  for (const char* f : fragments) {
+    CAPTURE(r.err);
+    CHECK(r.err.find(f) != std::string::npos);
+  }
+  CHECK_FALSE(clitest::fs::exists(s.dir / "run"));
+}
+}  // namespace
+
+TEST_SUITE("cli-flutter") {
+
+TEST_CASE("flutter state_space on the HGW 2+2+2 case with zeta = 0.003 gives row 17: 18.18503 m/s omega 4.42662") {
+  Scratch s("flutter-run");
+  s.write("case.toml", kCase + "[flutter]\npoints = 61\n");
+  const auto r = s.run("flutter case.toml --out run --no-plot");
+  REQUIRE(r.code == 0);
+  CHECK(r.out.find("18.18503") != std::string::npos);
+  const auto doc = nlohmann::json::parse(clitest::slurp(s.dir / "run" / "flutter.json"));
+  CHECK(doc["found"] == true);
+  CHECK(std::abs(doc["V_F"].get<double>() - 18.18503) < 5e-6);
+  CHECK(std::abs(doc["omega_F"].get<double>() - 4.42662) < 5e-6);
+  CHECK(doc["flutter"]["mode_dominant"] == "phi");
+  CHECK(doc["flutter"]["direction"] == "destabilising");
+  CHECK(doc["modes"].size() == 6);
+  CHECK(doc["flutter"]["participation"]["share_phi"].get<double>() > 0.9);
+  const std::string csv = clitest::slurp(s.dir / "run" / "vg.csv");
+  CHECK(clitest::line_count(csv) == 62);
+  CHECK(csv.rfind("V,mode1_V,mode1_g,mode1_f_hz,mode1_omega", 0) == 0);
+}
+
+TEST_CASE("flutter --method k on the HGW case runs the Theodorsen k-method") {
+  Scratch s("flutter-k");
+  s.write("case.toml", kCase + "[flutter]\npoints = 80\nk_range = [0.05, 2.0]\n");
+  const auto r = s.run("flutter case.toml --out run --no-plot --quiet --method k");
+  REQUIRE(r.code == 0);
+  const auto doc = nlohmann::json::parse(clitest::slurp(s.dir / "run" / "flutter.json"));
+  CHECK(doc["method"] == "k");
+  CHECK(doc.contains("k_F"));
+}
+
+TEST_CASE("flutter table errors: unknown key and bad types and nonsense ranges exit 2") {
+  expect_bad("unknown", "[flutter]\npointz = 3\n", {"case.toml", "flutter.pointz", "unknown key"});
+  expect_bad("points-type", "[flutter]\npoints = \"many\"\n", {"flutter.points", "expected an integer"});
+  expect_bad("points-small", "[flutter]\npoints = 1\n", {"flutter.points", "[2, 100000]"});
+  expect_bad("range-empty", "[flutter]\nrange = [20.0, 10.0]\n", {"flutter.range", "lo < hi"});
+  expect_bad("range-size", "[flutter]\nrange = [20.0]\n", {"flutter.range", "two numbers"});
+  expect_bad("range-neg", "[flutter]\nrange = [-1.0, 10.0]\n", {"flutter.range", "> 0"});
+  expect_bad("k-range", "[flutter]\nk_range = [0.0, 1.0]\n", {"flutter.k_range", "> 0"});
+  expect_bad("range-type", "[flutter]\nrange = 3\n", {"case.toml", "flutter.range"});
+  expect_bad("method", "", {"--method", "state_space"}, "--method z");
+}
+
+}  // TEST_SUITE
