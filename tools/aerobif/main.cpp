@@ -2,6 +2,7 @@
 //   aerobif diagram CASE.toml [--out DIR] [--set NAME=VALUE ...] [--quiet]
 //   aerobif simulate CASE.toml [--out DIR] [--set NAME=VALUE ...] [--quiet] [--no-plot]
 //   aerobif flutter CASE.toml [--out DIR] [--set ...] [--quiet] [--no-plot] [--method state_space|k] [--units si|imperial]
+//   aerobif verify RUN_DIR/LABEL | RUN_DIR --branch ID --p VALUE [--solver rom] [--periods N] [--out DIR]
 //   aerobif list RUN_DIR
 //   aerobif plot RUN_DIR [--measure NAME] [--units si|imperial]
 // Exit codes: 0 complete, 1 internal error, 2 bad input, 3 partial result.
@@ -12,6 +13,7 @@
 #include "aerobif/cmd_inspect.hpp"
 #include "aerobif/cmd_simulate.hpp"
 #include "aerobif/cmd_flutter.hpp"  // flutter
+#include "aerobif/cmd_verify.hpp"
 #include "aerobif/input_error.hpp"
 #include "aerobif/version.hpp"
 
@@ -72,6 +74,31 @@ int main(int argc, char** argv) {
   fl->add_flag("--no-plot", fl_no_plot, "write the data only, no vg/vf png/svg");
   // ---- end flutter ----
 
+  // ---- verify (cmd_verify.hpp) ----
+  VerifyOptions verify;
+  verify.argv = diagram.argv;
+  auto* vf = app.add_subcommand("verify", "Check a point of a diagram by time integration (SUNDIALS CVODE): an LCO "
+                                          "label from its orbit (period, amplitudes; both sides of an unstable one), "
+                                          "an equilibrium label perturbed (decay or growth rate), or any point of a "
+                                          "branch with --branch ID --p VALUE");
+  vf->add_option("point", verify.point, "RUN_DIR/LABEL (e.g. runs/bru/UZ2), or RUN_DIR with --branch and --p")->required();
+  vf->add_option("--branch", verify.branch, "branch ID of RUN_DIR/diagram.json (with --p)");
+  vf->add_option("--p", verify.p, "value of the continuation parameter on that branch (with --branch)");
+  vf->add_option("--solver", verify.solver, "rom (CVODE on the reduced-order model) | cfd (not available yet)")
+      ->default_val("rom");
+  vf->add_option("--periods", verify.periods, "length of a run in periods, extended while not settled (default 50)");
+  vf->add_option("--max-periods", verify.max_periods, "longest run in periods (default 10 x --periods)");
+  vf->add_option("--epsilon", verify.epsilon, "unstable LCO: relative offset of the starts inside and outside (default 0.01)");
+  vf->add_option("--perturb", verify.perturb, "equilibrium: perturbation relative to max(1, |u_eq|) (default 1e-5)");
+  vf->add_option("--tolerance", verify.tolerance, "relative agreement for the verdict 'confirmed' (default 1e-3)");
+  vf->add_option("--rtol", verify.rtol, "CVODE relative tolerance (default 1e-10)");
+  vf->add_option("--atol", verify.atol, "CVODE absolute tolerance (default 1e-12)");
+  vf->add_option("--out", verify.out_dir, "output directory (default RUN_DIR/verify-LABEL or RUN_DIR/verify-bID-pVALUE)");
+  vf->add_flag("--quiet,-q", verify.quiet, "no progress and no summary on the terminal");
+  bool vf_no_plot = false;
+  vf->add_flag("--no-plot", vf_no_plot, "write the data only, no verify.png/svg");
+  // ---- end verify ----
+
   std::string list_dir;
   auto* ls = app.add_subcommand("list", "List the labelled points of a run directory");
   ls->add_option("run_dir", list_dir, "run directory")->required();
@@ -104,6 +131,10 @@ int main(int argc, char** argv) {
     if (*fl) {  // flutter
       flutter.plot = !fl_no_plot;
       return run_flutter(flutter);
+    }
+    if (*vf) {  // verify
+      verify.plot = !vf_no_plot;
+      return run_verify(verify);
     }
     if (*ls) return run_list(list_dir);
     if (*pl) return run_plot(plot);
