@@ -1349,7 +1349,10 @@ int run_verify(const VerifyOptions& opt) {
     }
   } else if (!runs.empty()) {  // equilibrium
     const RunOutput& r = runs[0];
-    const double re = lead->lambda.real(), mod = std::abs(lead->lambda);
+    // Rates are judged on the scale |lambda|, or, where lambda is (numerically) zero — a fold or a
+    // branch point — on 1/t_ref of the first eigenvalue that sets a time scale.
+    const double re = lead->lambda.real();
+    const double mod = std::max(std::abs(lead->lambda), 1.0 / lead->t_ref);
     int k = 0;
     lead->d.cwiseAbs().maxCoeff(&k);
     // The linear regime: from 100·δ (growth: nonlinear terms still ~1e-3·scale) down to 1e-3·δ or
@@ -1387,6 +1390,7 @@ int run_verify(const VerifyOptions& opt) {
     jg["observed"] = observed;
     doc["growth"] = jg;
     doc["simulated"] = {{"rate", num(g.rate)}, {"kind", std::string(cont::to_string(r.overall.kind))}, {"end", outcomes[0].kind}};
+    doc["growth"]["rate_scale"] = mod;
     doc["relative_difference"] = {{"rate", num(rate_diff)},
                                   {"rate_over_re", num(g.ok && re != 0.0 ? std::abs(g.rate - re) / std::abs(re) : kNaN)}};
     if (r.failed()) {
@@ -1395,9 +1399,10 @@ int run_verify(const VerifyOptions& opt) {
     } else if (observed == predicted && (!g.ok || rate_diff <= opt.tolerance || predicted == "neutral")) {
       verdict = "confirmed";
       verdict_text = predicted == "neutral"
-                         ? fmt::format("neutral as predicted (Re lambda = {:.3g}): the linear rate {:.3g} is within {:g}|lambda|", re, g.rate, opt.tolerance)
-                         : fmt::format("{} as predicted: rate {:.8g} vs Re lambda = {:.8g} (difference {:.2e} |lambda|)", predicted,
-                                       g.rate, re, rate_diff);
+                         ? fmt::format("neutral as predicted (Re lambda = {:.3g}): the linear rate {:.3g} is within {:g} x {:.4g} "
+                                       "(the rate scale)", re, g.rate, opt.tolerance, mod)
+                         : fmt::format("{} as predicted: rate {:.8g} vs Re lambda = {:.8g} (difference {:.2e} of the rate "
+                                       "scale |lambda|)", predicted, g.rate, re, rate_diff);
       if (!g.ok) verdict_text = fmt::format("{} as predicted (no growth rate: too few peaks in the linear regime)", predicted);
     } else {
       verdict = "mismatch";
@@ -1408,9 +1413,9 @@ int run_verify(const VerifyOptions& opt) {
                                 re, lead->lambda.imag() < 0 ? "-" : "+", std::abs(lead->lambda.imag()), predicted, delta));
     lines.push_back(run_line(r));
     if (g.ok)
-      lines.push_back(fmt::format("  growth rate from {} {} of {} - {}: {:.8g} (Re lambda {:.8g}; difference {:.2e} |lambda|)",
-                                  g.peaks.size(), g.method == "peaks" ? "successive peaks" : "samples", g.signal,
-                                  fmt::format("{}_eq", g.signal), g.rate, re, rate_diff));
+      lines.push_back(fmt::format("  growth rate from {} {} of {} - {}: {:.8g} (Re lambda {:.8g}; difference {:.2e} of the rate "
+                                  "scale {:.4g})", g.peaks.size(), g.method == "peaks" ? "successive peaks" : "samples",
+                                  g.signal, fmt::format("{}_eq", g.signal), g.rate, re, rate_diff, mod));
     else
       lines.push_back("  growth rate: too few peaks in the linear regime");
     lines.push_back(fmt::format("  end: {}", outcomes[0].text));
