@@ -24,6 +24,13 @@
 //    equilibrium branch is treated as an equilibrium label at the interpolated, Newton-corrected point.
 // Runs last `periods` periods (of the orbit, or of the leading eigenvalue's oscillation) and are
 // extended by as much again, up to `max_periods`, while the motion has not settled.
+// Verdicts (verify.json "verdict"): confirmed (agreement within `tolerance`: period and every judged
+// amplitude; the predicted decay/growth with the rate within tolerance·|λ|; an unstable orbit left by
+// its starts), mismatch, not_confirmed (the motion leaves a stable orbit), consistent (an unstable
+// branch point the simulation leaves), inconclusive (unstable orbit: neither start settles nor
+// leaves its neighbourhood, e.g. a torus past an NS point), incomplete (an integration failed).
+// Judged amplitudes: at least 1e-6 of the largest state amplitude, and, for an interpolated branch,
+// known to better than `tolerance` (|cubic − linear interpolation|); the others are reported only.
 //
 // Writes DIR (default RUN_DIR/verify-LABEL or RUN_DIR/verify-bID-pVALUE): history.csv (t, states,
 // monitors; streamed; history-inside.csv and history-outside.csv for the two runs of an unstable
