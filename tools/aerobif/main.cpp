@@ -55,6 +55,8 @@ int main(int argc, char** argv) {
   sm->add_flag("--quiet,-q", simulate.quiet, "no progress and no summary on the terminal");
   bool sim_no_plot = false;
   sm->add_flag("--no-plot", sim_no_plot, "write the data only, no simulation.png/svg");
+  std::string sim_time;
+  sm->add_option("--time", sim_time, "final time T (same as --set simulate.t_end=T)");
   // ---- end simulate ----
 
   // ---- flutter (cmd_flutter.hpp) ----
@@ -125,6 +127,7 @@ int main(int argc, char** argv) {
       return run_diagram(diagram);
     }
     if (*sm) {
+      if (!sim_time.empty()) simulate.set.push_back("simulate.t_end=" + sim_time);
       simulate.plot = !sim_no_plot;
       return run_simulate(simulate);
     }
