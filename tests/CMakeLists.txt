@@ -40,3 +40,12 @@ endif()
 add_test(NAME "names: test cases are filter-safe"
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_test_names.sh ${PROJECT_SOURCE_DIR})
 set_tests_properties("names: test cases are filter-safe" PROPERTIES LABELS deps)
+
+# Long validation runs (label "long", not in the default suite): `tools/test -L long`.
+# The paper's configurations with the default (converged) 4+4+4 modes, LCO branches included.
+foreach(case hgw-fig7a hgw-fig7b hgw-fig10-ar33 hgw-fig10-ar40)
+  add_test(NAME "long: diagram ${case}"
+           COMMAND aerobif diagram ${PROJECT_SOURCE_DIR}/models/cases/${case}.toml
+                   --out ${PROJECT_BINARY_DIR}/long-runs/${case} --quiet --no-plot)
+  set_tests_properties("long: diagram ${case}" PROPERTIES LABELS long TIMEOUT 3600)
+endforeach()
