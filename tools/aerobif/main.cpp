@@ -28,7 +28,8 @@ int main(int argc, char** argv) {
   for (int i = 0; i < argc; ++i) diagram.argv.emplace_back(argv[i]);
   auto* dg = app.add_subcommand("diagram", "Continue equilibria in one parameter: stability, "
                                            "folds (LP), Hopf points (HB, with l1), branch points "
-                                           "(BP, with switching); write the run directory and plot");
+                                           "(BP, with switching), then the LCO branch of every HB (collocation, Floquet "
+                                           "multipliers: LPC, PD, NS); write the run directory and plot");
   dg->add_option("case", diagram.case_file, "case file (TOML)")->required();
   dg->add_option("--out", diagram.out_dir, "run directory (default: runs/<case name>)");
   dg->add_option("--set", diagram.set,
