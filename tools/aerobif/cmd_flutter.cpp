@@ -1,6 +1,7 @@
 // `aerobif flutter`: see cmd_flutter.hpp. The parameters are the case's [model.parameters] with
 // --set applied; the HGW model is rebuilt from the resolved [model.options].
 #include "aerobif/cmd_flutter.hpp"
+#include "aerobif/output_files.hpp"
 
 #include <cmath>
 #include <filesystem>
@@ -58,14 +59,6 @@ json crossing_json(const hgw::FlutterPoint& c, const hgw::Sweep& s) {
   return j;
 }
 
-void write_atomically(const fs::path& path, const std::string& text) {
-  const fs::path tmp = path.string() + ".tmp";
-  {
-    std::ofstream out(tmp);
-    out << text;
-  }
-  fs::rename(tmp, path);
-}
 
 }  // namespace
 

@@ -2,6 +2,7 @@
 // --set applied ([continuation], if present, is read and validated but not applied: its range[0]
 // does not override a parameter here).
 #include "aerobif/cmd_simulate.hpp"
+#include "aerobif/output_files.hpp"
 
 #include <Eigen/LU>
 #include <atomic>
@@ -38,28 +39,8 @@ extern "C" void on_sigint_simulate(int) { g_interrupted = true; }
 /// Samples kept in memory for the settled analysis (the CSV has them all): the most recent ones.
 constexpr std::size_t kMaxHistory = 1'000'000;
 
-json number_or_null(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
-json vec_json(const cont::Vec& v) {
-  json a = json::array();
-  for (int i = 0; i < v.size(); ++i) a.push_back(number_or_null(v[i]));
-  return a;
-}
 
-std::string now_iso() {
-  const std::time_t t = std::time(nullptr);
-  char buf[32];
-  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&t));
-  return buf;
-}
 
-void write_atomically(const fs::path& path, const std::string& text) {
-  const fs::path tmp = path.string() + ".tmp";
-  {
-    std::ofstream out(tmp);
-    out << text;
-  }
-  fs::rename(tmp, path);
-}
 
 /// [simulate].initial as a full state vector, or an empty vector when not given.
 cont::Vec initial_table(const CaseSpec& spec, const ModelInstance& model) {

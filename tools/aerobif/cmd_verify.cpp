@@ -10,6 +10,7 @@
 // built-in models). Output: 200 samples per period, on which cont::settle refines extremes and
 // crossings to ~1e-9.
 #include "aerobif/cmd_verify.hpp"
+#include "aerobif/output_files.hpp"
 
 #include <Eigen/LU>
 #include <algorithm>
@@ -51,11 +52,6 @@ std::atomic<bool> g_interrupted{false};
 extern "C" void on_sigint_verify(int) { g_interrupted = true; }
 
 json num(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
-json vec_json(const cont::Vec& v) {
-  json a = json::array();
-  for (int i = 0; i < v.size(); ++i) a.push_back(num(v[i]));
-  return a;
-}
 double num_of(const json& j) { return j.is_number() ? j.get<double>() : kNaN; }
 cont::Vec vec_of(const json& a) {
   cont::Vec v(static_cast<int>(a.size()));
@@ -63,14 +59,6 @@ cont::Vec vec_of(const json& a) {
   return v;
 }
 
-void write_atomically(const fs::path& path, const std::string& text) {
-  const fs::path tmp = path.string() + ".tmp";
-  {
-    std::ofstream out(tmp);
-    out << text;
-  }
-  fs::rename(tmp, path);
-}
 
 /// |a − b| / |b|, NaN when b is zero or either is not finite.
 double rel_diff(double a, double b) {

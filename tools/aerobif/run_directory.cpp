@@ -1,4 +1,5 @@
 #include "aerobif/run_directory.hpp"
+#include "aerobif/output_files.hpp"
 
 #include <chrono>
 #include <ctime>
@@ -15,13 +16,7 @@ using nlohmann::json;
 namespace {
 constexpr int kLeadingEigenvalues = 6;
 
-json number_or_null(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
 
-json vec_json(const cont::Vec& v) {
-  json a = json::array();
-  for (int i = 0; i < v.size(); ++i) a.push_back(number_or_null(v[i]));
-  return a;
-}
 
 json complex_list(const cont::CVec& v) {
   json a = json::array();
@@ -29,22 +24,7 @@ json complex_list(const cont::CVec& v) {
   return a;
 }
 
-std::string now_iso() {
-  const std::time_t t = std::time(nullptr);
-  char buf[32];
-  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&t));
-  return buf;
-}
 
-/// Writes via a temporary file and rename, so a reader never sees a half-written result.
-void write_atomically(const fs::path& path, const std::string& text) {
-  const fs::path tmp = path.string() + ".tmp";
-  {
-    std::ofstream out(tmp);
-    out << text;
-  }
-  fs::rename(tmp, path);
-}
 }  // namespace
 
 RunDirectory::RunDirectory(fs::path dir, const CaseSpec& spec, const ModelInstance& model,

@@ -1,0 +1,20 @@
+// Small helpers every command uses to write its results: JSON numbers, timestamps, atomic files.
+#pragma once
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include <cont/types.hpp>
+
+namespace aerobif {
+
+/// A number, or null when it is not finite (JSON has no NaN).
+nlohmann::json number_or_null(double v);
+/// A vector as a JSON array, non-finite entries as null.
+nlohmann::json vec_json(const cont::Vec& v);
+/// The current UTC time, ISO 8601 ("2026-12-13T21:00:00Z").
+std::string now_iso();
+/// Writes via a temporary file and rename, so a reader never sees a half-written result.
+void write_atomically(const std::filesystem::path& path, const std::string& text);
+
+}  // namespace aerobif
