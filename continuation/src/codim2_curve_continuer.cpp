@@ -1,0 +1,338 @@
+#include "cont/codim2/curve_continuer.hpp"
+
+#include <Eigen/LU>
+#include <Eigen/QR>
+#include <algorithm>
+#include <optional>
+
+#include "cont/illinois.hpp"
+
+namespace cont {
+
+namespace {
+
+double scale_of(const Vec& z) { return std::max(1.0, z.lpNorm<Eigen::Infinity>()); }
+
+/// Newton on G(z) = 0 and d·(z − z_pred) = 0 from z = z_pred.
+std::optional<int> correct_on_plane(const CurveProblem& P, Vec& z, const Vec& d, const Vec& z_pred,
+                                    const CurveSettings& s) {
+  const int N = P.size();
+  Vec G;
+  Mat Gz, M(N, N);
+  Vec rhs(N);
+  for (int it = 1; it <= s.max_newton_iterations; ++it) {
+    P.residual(z, G);
+    if (!G.allFinite()) return std::nullopt;
+    P.jacobian(z, Gz);
+    M.topRows(N - 1) = Gz;
+    M.row(N - 1) = d.transpose();
+    rhs.head(N - 1) = -G;
+    rhs[N - 1] = -d.dot(z - z_pred);
+    const Vec dz = Eigen::PartialPivLU<Mat>(M).solve(rhs);
+    if (!dz.allFinite()) return std::nullopt;
+    z += dz;
+    if (dz.lpNorm<Eigen::Infinity>() <= s.tolerance * scale_of(z)) return it;
+  }
+  return std::nullopt;
+}
+
+/// Unit tangent: [G_z; t_refᵀ] t = e_N, oriented like t_ref.
+std::optional<Vec> tangent(const CurveProblem& P, const Vec& z, const Vec& t_ref) {
+  const int N = P.size();
+  Mat Gz;
+  P.jacobian(z, Gz);
+  Mat M(N, N);
+  M.topRows(N - 1) = Gz;
+  M.row(N - 1) = t_ref.transpose();
+  Vec e = Vec::Zero(N);
+  e[N - 1] = 1.0;
+  Vec t = Eigen::PartialPivLU<Mat>(M).solve(e);
+  if (!t.allFinite() || t.norm() == 0.0) return std::nullopt;
+  t.normalize();
+  if (t.dot(t_ref) < 0) t = -t;
+  return t;
+}
+
+/// Null vector of G_z at z (the first tangent), from a QR factorisation of G_zᵀ.
+Vec null_vector(const CurveProblem& P, const Vec& z) {
+  Mat Gz;
+  P.jacobian(z, Gz);
+  const int N = P.size();
+  Eigen::HouseholderQR<Mat> qr(Gz.transpose());
+  Mat Q = qr.householderQ() * Mat::Identity(N, N);
+  return Q.col(N - 1);
+}
+
+bool fired(const CurveTest& a, const CurveTest& b) {
+  if (a.counted) return a.count != b.count;
+  return (a.value > 0) != (b.value > 0) || a.value == 0.0 || b.value == 0.0;
+}
+
+struct Event {
+  std::size_t test = 0;
+  double s = 0.0;
+  Vec z;
+  CurvePointData data;
+  Interval bracket;
+  bool converged = false;
+  std::string note;
+};
+
+class Follower {
+ public:
+  Follower(CurveProblem& P, const CurveSettings& s, Labeler& labels, const CurveObserver& obs)
+      : P_(P), s_(s), labels_(labels), obs_(obs) {}
+
+  Curve run(const Vec& z0, int direction) {
+    curve_.type = P_.curve_type();
+    z_ = z0;
+    P_.accept(z_);
+    data_ = P_.evaluate(z_);
+    t_ = null_vector(P_, z_);
+    // Orientation: towards increasing p_b where it moves, else increasing p_a.
+    const auto [a0, b0] = P_.parameters(z_);
+    const auto [a1, b1] = P_.parameters(z_ + 1e-6 * t_);
+    const double db = b1 - b0, da = a1 - a0;
+    const double lead = std::abs(db) > 1e-3 * std::abs(da) ? db : da;
+    if (lead * direction < 0) t_ = -t_;
+    z_start_ = z_;
+    t_start_ = t_;
+    push(z_, data_, "");
+    ds_ = s_.ds;
+    while (advance()) {
+      if (obs_.on_point) obs_.on_point(curve_);
+      if (obs_.interrupted && obs_.interrupted()) {
+        finish("interrupted", false);
+        break;
+      }
+    }
+    return std::move(curve_);
+  }
+
+ private:
+  bool advance() {
+    if (static_cast<int>(curve_.points.size()) >= s_.max_points) return finish("max_points reached", true);
+    for (;;) {
+      if (ds_ < s_.ds_min) return finish("step size fell below ds_min", false);
+      const Vec z_pred = z_ + ds_ * t_;
+      Vec z1 = z_pred;
+      const auto it = correct_on_plane(P_, z1, t_, z_pred, s_);
+      if (!it) {
+        ds_ *= 0.5;
+        continue;
+      }
+      const auto t1 = tangent(P_, z1, t_);
+      if (!t1 || t1->dot(t_) < s_.min_tangent_cosine) {
+        ds_ *= 0.5;
+        continue;
+      }
+      CurvePointData d1 = P_.evaluate(z1);
+      if (!handle_step(z1, *t1, d1)) return false;
+      if (*it <= 3) ds_ = std::min(ds_ * 1.5, s_.ds_max);
+      else if (*it >= 7) ds_ = std::max(ds_ * 0.5, s_.ds_min);
+      return true;
+    }
+  }
+
+  /// Events, bounds, closure; false when the curve ends in this step.
+  bool handle_step(const Vec& z1, const Vec& t1, const CurvePointData& d1) {
+    std::vector<Event> events;
+    const Vec dz = z1 - z_;
+    const double h = dz.norm();
+    const Vec dir = dz / h;
+    for (std::size_t i = 0; i < data_.tests.size() && i < d1.tests.size(); ++i) {
+      if (data_.tests[i].type != d1.tests[i].type || !fired(data_.tests[i], d1.tests[i])) continue;
+      events.push_back(locate(i, dir, h, data_.tests[i].value, d1.tests[i].value));
+    }
+    std::sort(events.begin(), events.end(), [](const Event& a, const Event& b) { return a.s < b.s; });
+    for (const Event& e : events) {
+      const CurveTest& test = data_.tests[e.test];
+      add_special(test.type, e.z, e.data, e.bracket, e.converged, e.note, e.s);
+      if (test.terminal) {
+        return finish(std::string(to_string(test.type)) + " reached: the curve ends here", true, false);
+      }
+    }
+    // Parameter bounds: end at the bound (EP), the last point on it.
+    const auto [a1, b1] = P_.parameters(z1);
+    if (a1 < s_.pa_min || a1 > s_.pa_max || b1 < s_.pb_min || b1 > s_.pb_max) {
+      const auto [a0, b0] = P_.parameters(z_);
+      auto excess = [&](double a, double b) {
+        return std::max({s_.pa_min - a, a - s_.pa_max, s_.pb_min - b, b - s_.pb_max});
+      };
+      const double e0 = excess(a0, b0), e1 = excess(a1, b1);
+      Vec zb = z1;
+      const IllinoisResult r = illinois(
+          [&](double s) -> std::optional<double> {
+            Vec z = z_ + s * dir;
+            const Vec zp = z;
+            if (!correct_on_plane(P_, z, dir, zp, s_)) return std::nullopt;
+            zb = z;
+            const auto [a, b] = P_.parameters(z);
+            return excess(a, b);
+          },
+          h, e0, e1, 1e-12 * scale_of(z1), s_.max_locate_iterations);
+      Vec z = z_ + r.s * dir;
+      const Vec zp = z;
+      if (!correct_on_plane(P_, z, dir, zp, s_)) z = zb;
+      push_end(z, P_.evaluate(z), "left the parameter bounds", r.s);
+      return finish("left the parameter bounds", true, false);
+    }
+    // Closed curve: back near the start, moving the same way.
+    arclength_ += h;
+    const double d_start = (z1 - z_start_).norm();
+    if (curve_.points.size() > 3 && arclength_ > 4.0 * h && d_start < 1.5 * h &&
+        t1.dot(t_start_) > 0.9) {
+      curve_.closed = true;
+      push(z1, d1, "");
+      return finish("returned to its start: a closed curve", true);
+    }
+    z_ = z1;
+    t_ = t1;
+    data_ = d1;
+    P_.accept(z_);
+    push(z_, data_, "");
+    return true;
+  }
+
+  Event locate(std::size_t i, const Vec& dir, double h, double f0, double f1) {
+    Event e;
+    e.test = i;
+    Vec z_last = z_;
+    CurvePointData d_last;
+    auto at = [&](double s) -> std::optional<double> {
+      Vec z = z_ + s * dir;
+      const Vec zp = z;
+      if (!correct_on_plane(P_, z, dir, zp, s_)) return std::nullopt;
+      CurvePointData d = P_.evaluate(z);
+      if (i >= d.tests.size()) return std::nullopt;
+      z_last = z;
+      d_last = d;
+      return d.tests[i].value;
+    };
+    if ((f0 > 0) == (f1 > 0) && f0 != 0.0 && f1 != 0.0) {
+      // A count changed but its proxy did not change sign (two eigenvalues traded places):
+      // report the step's midpoint as a guess.
+      e.s = 0.5 * h;
+      at(e.s);
+      e.z = z_last;
+      e.data = d_last.tests.empty() ? P_.evaluate(z_last) : d_last;
+      e.bracket = {arclength_, arclength_ + h};
+      e.note = "count changed without a sign change of its test function: midpoint guess";
+      return e;
+    }
+    const double tol = s_.locate_tolerance * scale_of(z_);
+    const IllinoisResult r = illinois(at, h, f0, f1, tol, s_.max_locate_iterations);
+    e.s = r.s;
+    at(r.s);
+    e.z = z_last;
+    e.data = d_last.tests.empty() ? P_.evaluate(z_last) : d_last;
+    e.bracket = {arclength_ + r.lo, arclength_ + r.hi};
+    e.converged = r.converged;
+    if (!r.converged) e.note = "location did not converge: best guess";
+    return e;
+  }
+
+  void push(const Vec& z, const CurvePointData& d, const std::string& label, double extra = 0.0) {
+    CurvePoint pt;
+    std::tie(pt.pa, pt.pb) = P_.parameters(z);
+    pt.u = P_.state(z);
+    pt.data = d;
+    pt.arclength = arclength_ + extra;
+    pt.label = label;
+    curve_.points.push_back(std::move(pt));
+  }
+
+  void add_special(PointType type, const Vec& z, const CurvePointData& d, const Interval& bracket,
+                   bool converged, const std::string& note, double s) {
+    CurveSpecialPoint sp;
+    sp.type = type;
+    std::tie(sp.label, std::ignore) = labels_.next(type);
+    push(z, d, sp.label, s);
+    sp.row = curve_.points.size() - 1;
+    sp.point = curve_.points.back();
+    sp.bracket = bracket;
+    sp.located = converged ? Located::converged : Located::guess;
+    sp.note = note;
+    curve_.special.push_back(std::move(sp));
+  }
+
+  void push_end(const Vec& z, const CurvePointData& d, const std::string& note, double s) {
+    add_special(PointType::EP, z, d, {arclength_ + s, arclength_ + s}, true, note, s);
+  }
+
+  /// Ends the curve; `end_point`: label the last accepted point EP.
+  bool finish(const std::string& reason, bool complete, bool end_point = true) {
+    curve_.complete = complete;
+    curve_.stop_reason = reason;
+    if (end_point && !curve_.points.empty()) {
+      CurveSpecialPoint sp;
+      sp.type = PointType::EP;
+      std::tie(sp.label, std::ignore) = labels_.next(PointType::EP);
+      curve_.points.back().label = sp.label;
+      sp.row = curve_.points.size() - 1;
+      sp.point = curve_.points.back();
+      sp.note = reason;
+      curve_.special.push_back(std::move(sp));
+    }
+    return false;
+  }
+
+  CurveProblem& P_;
+  const CurveSettings& s_;
+  Labeler& labels_;
+  const CurveObserver& obs_;
+  Curve curve_;
+  Vec z_, t_, z_start_, t_start_;
+  CurvePointData data_;
+  double ds_ = 0.0;
+  double arclength_ = 0.0;
+};
+
+}  // namespace
+
+Curve follow_curve(CurveProblem& problem, const Vec& z0, int direction, const CurveSettings& s,
+                   Labeler& labels, const CurveObserver& observer) {
+  return Follower(problem, s, labels, observer).run(z0, direction >= 0 ? 1 : -1);
+}
+
+Curve follow_curve_both_ways(CurveProblem& problem, const Vec& z0, const CurveSettings& s,
+                             Labeler& labels, const CurveObserver& observer) {
+  Curve fwd = follow_curve(problem, z0, +1, s, labels, observer);
+  if (fwd.closed) return fwd;
+  Curve bwd = follow_curve(problem, z0, -1, s, labels, observer);
+  Curve out;
+  out.type = fwd.type;
+  out.closed = false;
+  out.complete = fwd.complete && bwd.complete;
+  out.stop_reason = bwd.stop_reason + " / " + fwd.stop_reason;
+  // Backward half reversed (its start dropped: it is the forward half's first point).
+  const double total_bwd = bwd.points.empty() ? 0.0 : bwd.points.back().arclength;
+  std::vector<std::size_t> new_row_bwd(bwd.points.size());
+  for (std::size_t k = bwd.points.size(); k-- > 1;) {
+    CurvePoint pt = bwd.points[k];
+    pt.arclength = total_bwd - pt.arclength;
+    new_row_bwd[k] = out.points.size();
+    out.points.push_back(std::move(pt));
+  }
+  const std::size_t offset = out.points.size();
+  for (CurvePoint pt : fwd.points) {
+    pt.arclength += total_bwd;
+    out.points.push_back(std::move(pt));
+  }
+  for (CurveSpecialPoint sp : bwd.special) {
+    if (sp.row == 0) continue;
+    sp.row = new_row_bwd[sp.row];
+    sp.point = out.points[sp.row];
+    out.special.push_back(std::move(sp));
+  }
+  for (CurveSpecialPoint sp : fwd.special) {
+    sp.row += offset;
+    sp.point = out.points[sp.row];
+    out.special.push_back(std::move(sp));
+  }
+  std::sort(out.special.begin(), out.special.end(),
+            [](const CurveSpecialPoint& a, const CurveSpecialPoint& b) { return a.row < b.row; });
+  return out;
+}
+
+}  // namespace cont
