@@ -85,8 +85,10 @@ struct BogdanovTakensEmbedded {
     D(1, 0) = p[1] + 2 * x - y;
     D(1, 1) = -x;
     for (int i = 2; i < n; ++i) D(i, i) = -(i + 1.0);
-    const cont::Mat Q = cont::Mat::Identity(n, n) - 2.0 * h * h.transpose();
-    J = Q * D * Q;
+    // Q D Q with Q = I − 2hhᵀ, in O(n²).
+    const cont::Vec Dh = D * h, hD = D.transpose() * h;
+    J = D - 2.0 * h * hD.transpose() - 2.0 * Dh * h.transpose() +
+        4.0 * h.dot(Dh) * h * h.transpose();
   }
 };
 
