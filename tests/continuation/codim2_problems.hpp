@@ -95,7 +95,8 @@ struct BogdanovTakensEmbedded {
 /// Bautin normal form in Cartesian coordinates, z = x + iy:
 ///   ż = (β1 + i) z + β2 z|z|² − z|z|⁴, with a decoupled stable third state.
 /// Hopf curve β1 = 0 for all β2, l1 = 2β2/ω (Kuznetsov normalisation, ω = 1): GH at (0, 0).
-/// Fold of cycles (LPC) curve: β1 = β2²/4 for β2 > 0.
+/// Cycles |z|² = ρ with β1 + β2ρ − ρ² = 0: fold of cycles (LPC) curve β1 = −β2²/4 for β2 > 0,
+/// with ρ = β2/2 and period 2π, born at GH.
 struct Bautin {
   std::vector<std::string> names{"beta1", "beta2"};
   int dim() const { return 3; }
