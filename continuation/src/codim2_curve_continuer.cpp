@@ -136,13 +136,39 @@ class Follower {
 
   /// Events, bounds, closure; false when the curve ends in this step.
   bool handle_step(const Vec& z1, const Vec& t1, const CurvePointData& d1) {
-    std::vector<Event> events;
     const Vec dz = z1 - z_;
     const double h = dz.norm();
     const Vec dir = dz / h;
+    // Parameter bounds first: events past the bound are not on the curve the user asked for.
+    const auto [a1, b1] = P_.parameters(z1);
+    const bool leaves = a1 < s_.pa_min || a1 > s_.pa_max || b1 < s_.pb_min || b1 > s_.pb_max;
+    double s_bound = h;
+    Vec z_bound = z1;
+    if (leaves) {
+      const auto [a0, b0] = P_.parameters(z_);
+      auto excess = [&](double a, double b) {
+        return std::max({s_.pa_min - a, a - s_.pa_max, s_.pb_min - b, b - s_.pb_max});
+      };
+      const IllinoisResult r = illinois(
+          [&](double s) -> std::optional<double> {
+            Vec z = z_ + s * dir;
+            const Vec zp = z;
+            if (!correct_on_plane(P_, z, dir, zp, s_)) return std::nullopt;
+            z_bound = z;
+            const auto [a, b] = P_.parameters(z);
+            return excess(a, b);
+          },
+          h, excess(a0, b0), excess(a1, b1), 1e-12 * scale_of(z1), s_.max_locate_iterations);
+      s_bound = r.s;
+      Vec z = z_ + r.s * dir;
+      const Vec zp = z;
+      if (correct_on_plane(P_, z, dir, zp, s_)) z_bound = z;
+    }
+    std::vector<Event> events;
     for (std::size_t i = 0; i < data_.tests.size() && i < d1.tests.size(); ++i) {
       if (data_.tests[i].type != d1.tests[i].type || !fired(data_.tests[i], d1.tests[i])) continue;
-      events.push_back(locate(i, dir, h, data_.tests[i].value, d1.tests[i].value));
+      Event e = locate(i, dir, h, data_.tests[i].value, d1.tests[i].value);
+      if (e.s <= s_bound) events.push_back(std::move(e));
     }
     std::sort(events.begin(), events.end(), [](const Event& a, const Event& b) { return a.s < b.s; });
     for (const Event& e : events) {
@@ -152,29 +178,8 @@ class Follower {
         return finish(std::string(to_string(test.type)) + " reached: the curve ends here", true, false);
       }
     }
-    // Parameter bounds: end at the bound (EP), the last point on it.
-    const auto [a1, b1] = P_.parameters(z1);
-    if (a1 < s_.pa_min || a1 > s_.pa_max || b1 < s_.pb_min || b1 > s_.pb_max) {
-      const auto [a0, b0] = P_.parameters(z_);
-      auto excess = [&](double a, double b) {
-        return std::max({s_.pa_min - a, a - s_.pa_max, s_.pb_min - b, b - s_.pb_max});
-      };
-      const double e0 = excess(a0, b0), e1 = excess(a1, b1);
-      Vec zb = z1;
-      const IllinoisResult r = illinois(
-          [&](double s) -> std::optional<double> {
-            Vec z = z_ + s * dir;
-            const Vec zp = z;
-            if (!correct_on_plane(P_, z, dir, zp, s_)) return std::nullopt;
-            zb = z;
-            const auto [a, b] = P_.parameters(z);
-            return excess(a, b);
-          },
-          h, e0, e1, 1e-12 * scale_of(z1), s_.max_locate_iterations);
-      Vec z = z_ + r.s * dir;
-      const Vec zp = z;
-      if (!correct_on_plane(P_, z, dir, zp, s_)) z = zb;
-      push_end(z, P_.evaluate(z), "left the parameter bounds", r.s);
+    if (leaves) {
+      push_end(z_bound, P_.evaluate(z_bound), "left the parameter bounds", s_bound);
       return finish("left the parameter bounds", true, false);
     }
     // Closed curve: back near the start, moving the same way.

@@ -189,6 +189,10 @@ bool EquilibriumContinuer::handle_events(const StepPoint& p0, const Tests& t0,
         found.push_back({PointType::HB, r, "", track.current()});
       }
     }
+    // The count of unstable complex eigenvalues changed but no tracked eigenvalue changed sign:
+    // the step was too long to match eigenvalues across it (two pairs close together, as the
+    // HGW's torsion and bending pairs at βη = 2). A shorter step resolves it.
+    if (found.empty() && !at_min_step) return false;
   }
   if (s_.detect.LP && (t0.lp > 0) != (t1.lp > 0)) {
     LocateResult r = locate_zero(prob_, s_, p0, p1, t0.lp, t1.lp,
