@@ -12,6 +12,25 @@ namespace {
 double since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
+/// Adds to `into`, when it goes out of scope, the wall time of its life and the problem's
+/// phase times accrued meanwhile (the problem may serve other branches between two steps).
+class BranchClock {
+ public:
+  BranchClock(const PeriodicProblem& prob, PeriodicTimings& into)
+      : prob_(prob), into_(into), before_(prob.timings()), t0_(std::chrono::steady_clock::now()) {}
+  ~BranchClock() {
+    into_ += prob_.timings() - before_;
+    into_.total += since(t0_);
+  }
+  BranchClock(const BranchClock&) = delete;
+  BranchClock& operator=(const BranchClock&) = delete;
+
+ private:
+  const PeriodicProblem& prob_;
+  PeriodicTimings& into_;
+  PeriodicTimings before_;
+  std::chrono::steady_clock::time_point t0_;
+};
 /// max over states of (max − min) over the nodes: the orbit's size.
 double amplitude(const Orbit& o) {
   return (o.U.rowwise().maxCoeff() - o.U.rowwise().minCoeff()).maxCoeff();
@@ -59,6 +78,7 @@ PeriodicStart start_from_hopf(const PeriodicProblem& prob, const Vec& u, double 
 PeriodicContinuer::PeriodicContinuer(const PeriodicProblem& prob, const PeriodicSettings& s,
                                      Labeler& labels, PeriodicStart start, int branch_id)
     : prob_(prob), s_(s), labels_(labels), ds_(std::clamp(std::abs(s.ds), s.ds_min, s.ds_max)) {
+  const BranchClock clock(prob_, branch_.timings);
   branch_.id = branch_id;
   branch_.from = start.from;
   branch_.free_param = prob.free();
@@ -68,7 +88,8 @@ PeriodicContinuer::PeriodicContinuer(const PeriodicProblem& prob, const Periodic
   period_limit_ = s_.period_limit_factor * cur_.orbit.T;
   // Multipliers of the starting orbit (at a Hopf point: e^{λT} of the equilibrium).
   Orbit unused;
-  prob_.tangent_and_floquet(cur_.orbit, reference_, cur_.tangent, unused, cur_.floquet);
+  prob_.tangent_and_floquet(cur_.orbit, reference_, cur_.tangent, unused, cur_.floquet, nullptr,
+                            s_.corrector.linear_solver);
   PeriodicPoint first = make_point(cur_);
   first.label = start.start_label;
   first.type = start.start_type;
@@ -93,7 +114,7 @@ std::optional<PeriodicContinuer::Candidate> PeriodicContinuer::point_on_step(con
   const Orbit pred = axpy(o0, step, t0);
   Candidate c;
   c.orbit = pred;
-  std::vector<CondensedInterval> lin;
+  Linearization lin;
   const CorrectorResult r = prob_.correct(c.orbit, ref, pred, t0, s_.corrector, &lin);
   if (!r.converged) return std::nullopt;
   if (!prob_.tangent_and_floquet(c.orbit, c.orbit, t0, c.tangent, c.floquet, &lin)) return std::nullopt;
@@ -270,7 +291,8 @@ void PeriodicContinuer::handle_events(const Candidate& c0, const Candidate& c1, 
 
 bool PeriodicContinuer::advance() {
   if (finished_) return false;
-  Timings& tm = branch_.timings;
+  PeriodicTimings& tm = branch_.timings;
+  const BranchClock clock(prob_, tm);
   while (true) {
     if (ds_ < s_.ds_min * (1.0 - 1e-12)) {
       // From a Hopf point, try the other side of the family before giving up.
@@ -290,9 +312,7 @@ bool PeriodicContinuer::advance() {
       stop(fmt::format("step size fell below ds_min = {:g} at p = {:.10g}", s_.ds_min, cur_.orbit.p), false);
       return false;
     }
-    const auto t0 = std::chrono::steady_clock::now();
     auto cand = point_on_step(cur_.orbit, cur_.tangent, reference_, ds_);
-    tm.corrector += since(t0);
     if (!cand || prob_.dot(cand->tangent, cur_.tangent) < s_.min_tangent_cosine) {
       ds_ *= 0.5;
       continue;
@@ -320,10 +340,12 @@ bool PeriodicContinuer::advance() {
     max_amplitude_ = std::max(max_amplitude_, amplitude(cur_.orbit));
     ++steps_;
     if (s_.adapt_every > 0 && steps_ % s_.adapt_every == 0) {
+      const auto t2 = std::chrono::steady_clock::now();
       const Vec mesh = adapted_mesh(cur_.orbit, cur_.orbit.intervals());
       cur_.tangent = remesh(cur_.tangent, prob_.scheme(), mesh);
       cur_.orbit = remesh(cur_.orbit, prob_.scheme(), mesh);
       reference_ = cur_.orbit;
+      tm.mesh += since(t2);
     }
     if (cur_.iterations <= 3) ds_ = std::min(1.5 * ds_, s_.ds_max);
     else if (cur_.iterations >= 7) ds_ = std::max(0.6 * ds_, s_.ds_min);

@@ -1,8 +1,13 @@
 #include "cont/po/periodic_problem.hpp"
 
+#include <chrono>
 #include <cmath>
 
 namespace cont::po {
+namespace {
+using Clock = std::chrono::steady_clock;
+double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+}  // namespace
 
 PeriodicProblem::PeriodicProblem(std::shared_ptr<const System> system, Vec params, int free, int ncol)
     : system_(std::move(system)), params_(std::move(params)), free_(free), scheme_(ncol), scratch_(params_) {}
@@ -78,19 +83,22 @@ Orbit axpy(const Orbit& o, double s, const Orbit& t) {
 
 CorrectorResult PeriodicProblem::correct(Orbit& o, const Orbit& reference, const Orbit& plane,
                                          const Orbit& tangent, const CorrectorSettings& s,
-                                         std::vector<CondensedInterval>* last) const {
+                                         Linearization* last) const {
   CorrectorResult res;
   const int n = this->n();
+  const bool condensed = s.linear_solver == LinearSolver::condensed;
   const Mat tangent_gauss = at_gauss_points(tangent, scheme_);
   double prev = std::numeric_limits<double>::infinity();
   for (res.iterations = 1; res.iterations <= s.max_iterations; ++res.iterations) {
-    const auto blocks = linearize(o);
+    auto t0 = Clock::now();
+    auto blocks = linearize(o);
+    timings_.jacobian += since(t0);
+    ++timings_.newton_iterations;
     for (const auto& b : blocks)
       if (!b.r.allFinite()) {
         res.reason = "f is not finite on the orbit";
         return res;
       }
-    const auto cond = condense(blocks, n, o.m);
     const Vec per = -(o.U.col(0) - o.U.col(o.nodes() - 1));
     const BorderRow phase = phase_row(o, reference);
     BorderRow palc;
@@ -99,7 +107,17 @@ CorrectorResult PeriodicProblem::correct(Orbit& o, const Orbit& reference, const
     palc.wp = tangent.p;
     palc.rhs = -((palc.W.array() * (o.U - plane.U).array()).sum() + (o.T - plane.T) * tangent.T +
                  (o.p - plane.p) * tangent.p);
-    const Vec d = solver_.solve(cond, per, phase, palc, n, o.m);
+    t0 = Clock::now();
+    std::vector<CondensedInterval> cond;
+    Vec d;
+    if (condensed) {
+      cond = condense(blocks, n, o.m);
+      d = solver_.solve(cond, per, phase, palc, n, o.m);
+    } else {
+      d = sparse_.solve(blocks, per, phase, palc, n, o.m);
+    }
+    timings_.solve += since(t0);
+    ++timings_.linear_solves;
     if (d.size() == 0) {
       res.reason = "singular collocation system";
       return res;
@@ -110,7 +128,11 @@ CorrectorResult PeriodicProblem::correct(Orbit& o, const Orbit& reference, const
     const double step = d.lpNorm<Eigen::Infinity>();
     if (step <= s.tolerance * std::max(1.0, y.lpNorm<Eigen::Infinity>())) {
       res.converged = o.T > 0;
-      if (last) *last = cond;
+      if (last) {
+        last->route = s.linear_solver;
+        last->condensed = std::move(cond);
+        last->blocks = condensed ? std::vector<IntervalBlocks>() : std::move(blocks);
+      }
       if (!res.converged) res.reason = "the period became negative";
       return res;
     }
@@ -126,22 +148,43 @@ CorrectorResult PeriodicProblem::correct(Orbit& o, const Orbit& reference, const
 
 bool PeriodicProblem::tangent_and_floquet(const Orbit& o, const Orbit& reference,
                                           const Orbit& previous, Orbit& tangent,
-                                          FloquetResult& floquet,
-                                          const std::vector<CondensedInterval>* linearization) const {
+                                          FloquetResult& floquet, const Linearization* linearization,
+                                          LinearSolver route) const {
   const int n = this->n();
+  if (linearization) route = linearization->route;
+  const bool condensed = route == LinearSolver::condensed;
+  // The homogeneous system (no residual): from the corrector's linearisation, or computed here.
   std::vector<CondensedInterval> cond;
+  std::vector<IntervalBlocks> blocks;
   if (linearization) {
-    cond = *linearization;
-    for (auto& c : cond) {  // the homogeneous system: no residual
-      c.br.setZero();
-      c.c0.setZero();
+    if (condensed) {
+      cond = linearization->condensed;
+      for (auto& c : cond) {
+        c.br.setZero();
+        c.c0.setZero();
+      }
+    } else {
+      blocks = linearization->blocks;
+      for (auto& b : blocks) b.r.setZero();
     }
   } else {
-    cond = condense(linearize(o, true), n, o.m);
+    const auto t0 = Clock::now();
+    blocks = linearize(o, true);
+    timings_.jacobian += since(t0);
+    if (condensed) {
+      const auto t1 = Clock::now();
+      cond = condense(blocks, n, o.m);  // shared by the tangent solve and the multipliers
+      timings_.solve += since(t1);
+    }
   }
   Vec flow(n);
   system_->rhs(o.U.col(0), params_at(o.p), flow);
+  auto t0 = Clock::now();
+  // The multipliers need the condensed blocks: in the sparse_lu route they are made for them only.
+  if (!condensed) cond = condense(blocks, n, o.m);
   floquet = floquet_multipliers(cond, n, &flow);
+  timings_.floquet += since(t0);
+  ++timings_.floquet_computations;
   BorderRow phase = phase_row(o, reference);
   phase.rhs = 0.0;
   BorderRow last;
@@ -149,7 +192,11 @@ bool PeriodicProblem::tangent_and_floquet(const Orbit& o, const Orbit& reference
   last.wT = previous.T;
   last.wp = previous.p;
   last.rhs = 1.0;
-  const Vec d = solver_.solve(cond, Vec::Zero(n), phase, last, n, o.m);
+  t0 = Clock::now();
+  const Vec d = condensed ? solver_.solve(cond, Vec::Zero(n), phase, last, n, o.m)
+                          : sparse_.solve(blocks, Vec::Zero(n), phase, last, n, o.m);
+  timings_.solve += since(t0);
+  ++timings_.linear_solves;
   if (d.size() == 0) return false;
   tangent = o;
   tangent.unflatten(d);

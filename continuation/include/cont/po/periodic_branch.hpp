@@ -6,6 +6,7 @@
 #include "cont/point.hpp"
 #include "cont/po/collocation.hpp"
 #include "cont/po/floquet.hpp"
+#include "cont/po/timings.hpp"
 
 namespace cont::po {
 
@@ -41,7 +42,7 @@ struct PeriodicBranch {
   std::vector<PeriodicSpecialPoint> special;
   bool complete = true;
   std::string stop_reason;
-  Timings timings;
+  PeriodicTimings timings;         ///< where the time went (benchmarks, logs)
 };
 
 }  // namespace cont::po

@@ -21,7 +21,7 @@ struct PeriodicSettings {
   int max_points = 200;     ///< [NMX]
   double p_min = -std::numeric_limits<double>::infinity();  ///< [RL0]
   double p_max = std::numeric_limits<double>::infinity();   ///< [RL1]
-  CorrectorSettings corrector;
+  CorrectorSettings corrector;   ///< Newton tolerance, iterations, linear-algebra route (condensed / sparse_lu)
   int adapt_every = 3;      ///< re-mesh every this many steps [IAD]; 0 = never
   /// A non-trivial multiplier is unstable when |μ| > 1 + floquet_tolerance.
   double floquet_tolerance = 1e-6;
