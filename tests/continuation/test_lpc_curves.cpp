@@ -7,6 +7,7 @@
 #include <cont/codim2/curve_problems.hpp>
 #include <cont/codim2/lpc_curve.hpp>
 #include <cont/codim2/lpc_from_gh.hpp>
+#include <cont/codim2/lpc_sweep.hpp>
 #include <cont/equilibrium_run.hpp>
 #include <cont/po/periodic_continuer.hpp>
 
@@ -108,4 +109,18 @@ TEST_CASE("Bautin normal form: switching at GH onto the LPC curve that ends back
   const auto& lo = c.points.front().pb < c.points.back().pb ? c.points.front() : c.points.back();
   CHECK(lo.pb < 1e-3);  // the last point before the cycle vanishes: within one step of GH
   CHECK(c.stop_reason.find("generalised Hopf") != std::string::npos);
+
+  // The same through the sweep's entry point, as a Curve of type LPC.
+  std::vector<std::string> notes;
+  const auto curves = lpc_curves_from_gh(sys, params, 0, 1, {hopf}, ps, cs, labels,
+                                         [&](const std::string& s) { notes.push_back(s); });
+  REQUIRE(curves.size() == 1);
+  CHECK(notes.empty());
+  CHECK(curves[0].type == PointType::LPC);
+  CHECK(curves[0].from == std::vector<std::string>{gh->label});
+  CHECK(curves[0].special.size() == 2);  // the two ends
+  for (const auto& pt : curves[0].points) {
+    CHECK(std::abs(pt.pa + pt.pb * pt.pb / 4) <= 1e-6);
+    CHECK(pt.data.period == doctest::Approx(2 * M_PI).epsilon(1e-7));
+  }
 }

@@ -30,6 +30,9 @@ struct CurvePointData {
   /// locally, the boundary of the stable region (the first instability).
   int n_unstable_other = 0;
   std::vector<CurveTest> tests;
+  /// LPC curves: the cycle's period and the extreme values of each state over it.
+  double period = std::nan("");
+  Vec min, max;
 };
 
 class CurveProblem {
