@@ -49,3 +49,11 @@ foreach(case hgw-fig7a hgw-fig7b hgw-fig10-ar33 hgw-fig10-ar40)
                    --out ${PROJECT_BINARY_DIR}/long-runs/${case} --quiet --no-plot)
   set_tests_properties("long: diagram ${case}" PROPERTIES LABELS long TIMEOUT 3600)
 endforeach()
+
+# Two-parameter sweep of the HGW (the paper's Fig. 9, targets row 14) with the default 4+4+4
+# modes: three alpha0 members in parallel (the case file itself uses 2+2+2 to run in seconds).
+add_test(NAME "long: sweep hgw-sweep-betaeta with 4+4+4 modes"
+         COMMAND aerobif sweep ${PROJECT_SOURCE_DIR}/models/cases/hgw-sweep-betaeta.toml
+                 --set model.options.modes_v=4 --set model.options.modes_w=4 --set model.options.modes_phi=4
+                 --out ${PROJECT_BINARY_DIR}/long-runs/hgw-sweep-betaeta --quiet --no-plot)
+set_tests_properties("long: sweep hgw-sweep-betaeta with 4+4+4 modes" PROPERTIES LABELS long TIMEOUT 3600)

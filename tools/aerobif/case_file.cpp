@@ -1,5 +1,6 @@
 #include "aerobif/case_file.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fmt/format.h>
@@ -341,6 +342,85 @@ FlutterSpec read_flutter(const Reader& r, const toml::table& root) {
 }
 // ---- end [flutter] -----------------------------------------------------------------------------
 
+// ---- [sweep] (aerobif sweep) -------------------------------------------------------------------
+SweepSpec read_sweep(const Reader& r, const toml::table& root, const ContinuationSpec& c, bool required) {
+  SweepSpec sw;
+  const toml::node* node = root.get("sweep");
+  if (!node) {
+    if (required) r.fail("sweep", "missing table [sweep] (at least parameter and range)");
+    return sw;
+  }
+  sw.present = true;
+  const toml::table& t = r.table(*node, "sweep");
+  r.only_keys(t, "sweep", {"parameter", "range", "seeds", "family", "ds", "ds_min", "ds_max", "max_points", "tolerance"});
+  const toml::node* par = t.get("parameter");
+  if (!par) r.fail("sweep.parameter", "missing: name the second parameter");
+  sw.parameter = r.string(*par, "sweep.parameter");
+  if (sw.parameter == c.parameter)
+    r.fail("sweep.parameter", fmt::format("must differ from continuation.parameter ('{}')", c.parameter));
+  const toml::node* range = t.get("range");
+  if (!range) r.fail("sweep.range", "missing: give [lo, hi] of the second parameter");
+  const toml::array& ra = r.array(*range, "sweep.range");
+  if (ra.size() != 2) r.fail("sweep.range", "expected two numbers [lo, hi]");
+  sw.lo = r.number(ra[0], "sweep.range[0]");
+  sw.hi = r.number(ra[1], "sweep.range[1]");
+  if (!(sw.lo < sw.hi)) r.fail("sweep.range", "empty range: need lo < hi");
+  if (auto v = t.get("seeds")) {
+    const toml::array& a = r.array(*v, "sweep.seeds");
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      const std::string key = fmt::format("sweep.seeds[{}]", i);
+      const double x = r.number(a[i], key);
+      if (x < sw.lo || x > sw.hi) r.fail(key, fmt::format("{:g} lies outside sweep.range [{:g}, {:g}]", x, sw.lo, sw.hi));
+      sw.seeds.push_back(x);
+    }
+  }
+  if (auto v = t.get("family")) {
+    const toml::table& ft = r.table(*v, "sweep.family");
+    if (ft.empty()) r.fail("sweep.family", "empty: give NAME = [values] (a model parameter and its values)");
+    for (auto&& [k, vals] : ft) {
+      const std::string name(k.str()), key = "sweep.family." + name;
+      if (name == sw.parameter || name == c.parameter)
+        r.fail(key, "is a parameter of the sweep itself (choose another model parameter)");
+      const toml::array& a = r.array(vals, key);
+      if (a.empty()) r.fail(key, "needs at least one value");
+      std::vector<double> xs;
+      for (std::size_t i = 0; i < a.size(); ++i) xs.push_back(r.number(a[i], fmt::format("{}[{}]", key, i)));
+      sw.family.emplace_back(name, std::move(xs));
+    }
+  }
+  // Step defaults scale with the larger of the two ranges (the curve's arclength is measured in
+  // (u, p_a, p_b, ...), and its parameter part spans about that much).
+  cont::CurveSettings& cs = sw.curve;
+  const double width = std::max(c.hi - c.lo, sw.hi - sw.lo);
+  cs.ds = 0.01 * width;
+  cs.ds_max = 0.02 * width;
+  cs.ds_min = 1e-9 * std::max(1.0, width);
+  cs.max_points = 400;
+  cs.pa_min = c.lo, cs.pa_max = c.hi, cs.pb_min = sw.lo, cs.pb_max = sw.hi;
+  auto positive = [&](const char* key, double& out) {
+    if (auto v = t.get(key)) {
+      out = r.number(*v, std::string("sweep.") + key);
+      if (!(out > 0)) r.fail(std::string("sweep.") + key, "must be > 0");
+    }
+  };
+  positive("ds", cs.ds);
+  positive("ds_min", cs.ds_min);
+  positive("ds_max", cs.ds_max);
+  positive("tolerance", cs.tolerance);
+  // A default step yields to the limits the file gives.
+  if (!t.get("ds")) cs.ds = std::clamp(cs.ds, std::min(cs.ds_min, cs.ds_max), cs.ds_max);
+  if (!(cs.ds_min <= cs.ds_max)) r.fail("sweep.ds_min", "must not exceed ds_max");
+  if (!(cs.ds_min <= cs.ds && cs.ds <= cs.ds_max))
+    r.fail("sweep.ds", fmt::format("must lie in [ds_min, ds_max] = [{:g}, {:g}]", cs.ds_min, cs.ds_max));
+  if (auto v = t.get("max_points")) {
+    const long n = r.integer(*v, "sweep.max_points");
+    if (n < 2 || n > 10000000) r.fail("sweep.max_points", "must lie in [2, 10000000]");
+    cs.max_points = static_cast<int>(n);
+  }
+  return sw;
+}
+// ---- end [sweep] -------------------------------------------------------------------------------
+
 }  // namespace
 
 CaseSpec read_case_file(const std::string& path, const std::vector<std::string>& overrides,
@@ -358,13 +438,14 @@ CaseSpec read_case_file(const std::string& path, const std::vector<std::string>&
   }
   for (const std::string& o : overrides) apply_override(root, o, spec);
   const Reader r(path);
-  r.only_keys(root, "", {"model", "continuation", "plot", "simulate", "flutter"});
+  r.only_keys(root, "", {"model", "continuation", "plot", "simulate", "flutter", "sweep"});
   spec.model = read_model(r, root);
-  spec.has_continuation = use == CaseUse::diagram || root.get("continuation") != nullptr;
+  spec.has_continuation = use == CaseUse::diagram || use == CaseUse::sweep || root.get("continuation") != nullptr;
   if (spec.has_continuation) spec.continuation = read_continuation(r, root, spec.periodic);
   spec.plot = read_plot(r, root);
   spec.simulate = read_simulate(r, root, use == CaseUse::simulate);
   spec.flutter = read_flutter(r, root);  // [flutter]
+  if (spec.has_continuation) spec.sweep = read_sweep(r, root, spec.continuation, use == CaseUse::sweep);  // [sweep]
   return spec;
 }
 

@@ -10,6 +10,7 @@
 #include <utility>
 #include <vector>
 
+#include <cont/codim2/curve_continuer.hpp>
 #include <cont/settings.hpp>
 
 namespace aerobif {
@@ -65,7 +66,7 @@ struct SimulateSpec {
   long max_steps = 1'000'000;  ///< budget of internal steps over the run
 };
 /// What a case file is read for: `diagram` needs [continuation]; `simulate` needs [simulate].
-enum class CaseUse { diagram, simulate, flutter };
+enum class CaseUse { diagram, simulate, flutter, sweep };
 // ---- end [simulate] -----------------------------------------------------------------------------
 
 // ---- [flutter] (aerobif flutter) ---------------------------------------------------------------
@@ -78,6 +79,21 @@ struct FlutterSpec {
 };
 // ---- end [flutter] -----------------------------------------------------------------------------
 
+// ---- [sweep] (aerobif sweep) -------------------------------------------------------------------
+/// [sweep]: two-parameter curves of Hopf and fold points (`aerobif sweep`, mission.md "sweep.json").
+struct SweepSpec {
+  bool present = false;
+  std::string parameter;               ///< the second parameter p_b (checked against the model later)
+  double lo = 0.0, hi = 0.0;           ///< range of p_b: the curves' bounds
+  std::vector<double> seeds;           ///< p_b values of extra one-parameter diagrams, in [lo, hi]
+  /// family = { NAME = [values] }: one sweep per value (per combination, with several names).
+  std::vector<std::pair<std::string, std::vector<double>>> family;
+  /// Curve steps (ds, ds_min, ds_max, max_points, tolerance; defaults scaled to the ranges) and
+  /// bounds ([continuation].range for p_a, range for p_b).
+  cont::CurveSettings curve;
+};
+// ---- end [sweep] -------------------------------------------------------------------------------
+
 struct CaseSpec {
   std::string path;  ///< the file as given
   std::string name;  ///< file stem: runs/<name> is the default run directory
@@ -88,13 +104,15 @@ struct CaseSpec {
   bool has_continuation = true;  ///< false only for CaseUse::simulate without [continuation]
   SimulateSpec simulate;         ///< [simulate]
   FlutterSpec flutter;           ///< [flutter]
+  SweepSpec sweep;               ///< [sweep]
   /// Bare --set NAME=VALUE overrides: model parameters (checked against the model later).
   std::vector<std::string> set_parameters;
 };
 
 /// Reads and validates a case file; `overrides` are "NAME=VALUE" strings from --set (NAME a model
 /// parameter or a dotted key such as continuation.ds; VALUE in TOML syntax).
-/// `use` = simulate: [continuation] becomes optional and [simulate] (with t_end) required.
+/// `use` = simulate: [continuation] becomes optional and [simulate] (with t_end) required;
+/// `use` = sweep: [sweep] is required.
 CaseSpec read_case_file(const std::string& path, const std::vector<std::string>& overrides = {},
                         CaseUse use = CaseUse::diagram);
 

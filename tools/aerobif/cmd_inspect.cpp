@@ -22,9 +22,44 @@ nlohmann::json read_diagram(const std::string& run_dir) {
     throw InputError(path.string(), "-", fmt::format("unreadable JSON: {}", e.what()));
   }
 }
+
+/// A sweep directory (sweep.json, no diagram.json): `aerobif sweep` wrote it.
+bool is_sweep(const std::string& run_dir) {
+  return !fs::exists(fs::path(run_dir) / "diagram.json") && fs::exists(fs::path(run_dir) / "sweep.json");
+}
+
+/// `aerobif list` of a sweep: the codimension-2 points of every curve.
+int list_sweep(const std::string& run_dir) {
+  const fs::path path = fs::path(run_dir) / "sweep.json";
+  std::ifstream in(path);
+  nlohmann::json doc;
+  try {
+    doc = nlohmann::json::parse(in);
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(path.string(), "-", fmt::format("unreadable JSON: {}", e.what()));
+  }
+  const auto& pn = doc.at("parameters");
+  fmt::print("{:<7} {:<6} {:<4} {:>5} {:>18} {:>18}  {}\n", "member", "label", "type", "curve",
+             pn[0].get<std::string>(), pn[1].get<std::string>(), "status");
+  auto list = [](const nlohmann::json& curves, const std::string& member) {
+    for (const auto& c : curves)
+      for (const auto& sp : c.at("special"))
+        fmt::print("{:<7} {:<6} {:<4} {:>5} {:>18.12g} {:>18.12g}  {}\n", member, sp.at("label").get<std::string>(),
+                   sp.at("type").get<std::string>(), c.at("id").get<int>(), sp.at("p")[0].get<double>(),
+                   sp.at("p")[1].get<double>(), sp.value("located", ""));
+  };
+  if (doc.contains("members"))
+    for (const auto& m : doc["members"]) list(m.at("curves"), std::to_string(m.at("index").get<int>()));
+  else
+    list(doc.at("curves"), "-");
+  if (doc.value("status", "") != "complete") fmt::print("({} run)\n", doc.value("status", "partial"));
+  return exit_ok;
+}
+
 }  // namespace
 
 int run_list(const std::string& run_dir) {
+  if (is_sweep(run_dir)) return list_sweep(run_dir);
   const nlohmann::json doc = read_diagram(run_dir);
   const std::string pname = doc.at("parameter").get<std::string>();
   fmt::print("{:<6} {:<4} {:>6} {:>18} {:>14} {:>12}  {}\n", "label", "type", "branch", pname,
@@ -44,6 +79,17 @@ int run_list(const std::string& run_dir) {
 }
 
 int run_plot(const PlotOptions& opt) {
+  if (is_sweep(opt.run_dir)) {  // a sweep: the curves in the parameter plane
+    std::vector<std::string> args{opt.run_dir};
+    if (!opt.units.empty()) args.insert(args.end(), {"--units", opt.units});
+    const std::string warn = run_plot_script("plot_sweep.py", args);
+    if (!warn.empty()) {
+      fmt::print(stderr, "aerobif: {}\n", warn);
+      return exit_internal;
+    }
+    fmt::print("{}\n", (fs::path(opt.run_dir) / "sweep.png").string());
+    return exit_ok;
+  }
   read_diagram(opt.run_dir);  // fail early, with a clear message, on a wrong directory
   if (!opt.orbit.empty()) {
     const fs::path orbit = fs::path(opt.run_dir) / "orbits" / (opt.orbit + ".csv");

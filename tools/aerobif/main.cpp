@@ -3,6 +3,7 @@
 //   aerobif simulate CASE.toml [--out DIR] [--set NAME=VALUE ...] [--quiet] [--no-plot]
 //   aerobif flutter CASE.toml [--out DIR] [--set ...] [--quiet] [--no-plot] [--method state_space|k] [--units si|imperial]
 //   aerobif verify RUN_DIR/LABEL | RUN_DIR --branch ID --p VALUE [--solver rom] [--periods N] [--out DIR]
+//   aerobif sweep CASE.toml [--out DIR] [--set NAME=VALUE ...] [--jobs N] [--quiet] [--no-plot]
 //   aerobif list RUN_DIR
 //   aerobif plot RUN_DIR [--measure NAME] [--units si|imperial]
 // Exit codes: 0 complete, 1 internal error, 2 bad input, 3 partial result.
@@ -12,6 +13,7 @@
 #include "aerobif/cmd_diagram.hpp"
 #include "aerobif/cmd_inspect.hpp"
 #include "aerobif/cmd_simulate.hpp"
+#include "aerobif/cmd_sweep.hpp"  // sweep
 #include "aerobif/cmd_flutter.hpp"  // flutter
 #include "aerobif/cmd_verify.hpp"
 #include "aerobif/input_error.hpp"
@@ -102,12 +104,28 @@ int main(int argc, char** argv) {
   vf->add_flag("--no-plot", vf_no_plot, "write the data only, no verify.png/svg");
   // ---- end verify ----
 
+  // ---- sweep (cmd_sweep.hpp) ----
+  SweepOptions sweep;
+  sweep.argv = diagram.argv;
+  auto* sw = app.add_subcommand("sweep", "Two-parameter curves ([sweep] table): the one-parameter diagram (and one per "
+                                         "seed), then every Hopf (HB) and fold (LP) point continued in both parameters, "
+                                         "with BT, CP, GH, ZH, HH points; families of cases in parallel; sweep.json, plot");
+  sw->add_option("case", sweep.case_file, "case file (TOML) with a [sweep] table")->required();
+  sw->add_option("--out", sweep.out_dir, "output directory (default: runs/<case name>)");
+  sw->add_option("--set", sweep.set, "override NAME=VALUE: a model parameter or a dotted key (e.g. sweep.ds_max=0.5)");
+  sw->add_option("--jobs,-j", sweep.jobs, "family members computed at once (default: the number of cores)")
+      ->check(CLI::PositiveNumber);
+  sw->add_flag("--quiet,-q", sweep.quiet, "no progress and no summary on the terminal");
+  bool sw_no_plot = false;
+  sw->add_flag("--no-plot", sw_no_plot, "write the data only, no sweep.png/svg");
+  // ---- end sweep ----
+
   std::string list_dir;
   auto* ls = app.add_subcommand("list", "List the labelled points of a run directory");
   ls->add_option("run_dir", list_dir, "run directory")->required();
 
   PlotOptions plot;
-  auto* pl = app.add_subcommand("plot", "Redraw a run's diagram (diagram.png and diagram.svg)");
+  auto* pl = app.add_subcommand("plot", "Redraw a run's diagram (diagram.png and diagram.svg), or a sweep's curves (sweep.png and sweep.svg)");
   pl->add_option("run_dir", plot.run_dir, "run directory")->required();
   pl->add_option("--measure", plot.measure,
                  "plotted quantity: a state, a monitor, or 'norm' (default: the run's)");
@@ -139,6 +157,10 @@ int main(int argc, char** argv) {
     if (*vf) {  // verify
       verify.plot = !vf_no_plot;
       return run_verify(verify);
+    }
+    if (*sw) {  // sweep
+      sweep.plot = !sw_no_plot;
+      return run_sweep(sweep);
     }
     if (*ls) return run_list(list_dir);
     if (*pl) return run_plot(plot);

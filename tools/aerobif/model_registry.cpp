@@ -75,4 +75,26 @@ ModelInstance make_model(const CaseSpec& spec) {
   return m;
 }
 
+cont::Vec start_vector(const CaseSpec& spec, const ModelInstance& model) {
+  const int n = static_cast<int>(model.state_names.size());
+  cont::Vec u = cont::Vec::Zero(n);
+  const auto& start = spec.continuation.start;
+  for (const auto& [name, value] : start) {
+    const int k = model.state_index(name);
+    if (k < 0) throw InputError(spec.path, "continuation.start." + name, "unknown state");
+    u[k] = value;
+  }
+  if (!start.empty() && static_cast<int>(start.size()) != n) {
+    std::string missing;
+    for (const auto& s : model.state_names) {
+      bool given = false;
+      for (const auto& [name, v] : start) given = given || name == s;
+      if (!given) missing += (missing.empty() ? "" : ", ") + s;
+    }
+    throw InputError(spec.path, "continuation.start",
+                     fmt::format("partial table: give every state or none (missing: {})", missing));
+  }
+  return u;
+}
+
 }  // namespace aerobif

@@ -39,4 +39,8 @@ struct ModelInstance {
 /// Builds the model of a case; InputError (naming spec.path and the key) on any problem.
 ModelInstance make_model(const CaseSpec& spec);
 
+/// The state guess of [continuation].start (all zeros when absent); InputError on an unknown
+/// state or a partial table.
+cont::Vec start_vector(const CaseSpec& spec, const ModelInstance& model);
+
 }  // namespace aerobif

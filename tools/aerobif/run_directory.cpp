@@ -254,40 +254,40 @@ void RunDirectory::write_results(const std::vector<cont::Branch>& branches,
   write_atomically(dir_ / "special_points.csv", sp_text);
 }
 
-void RunDirectory::write_manifest(const std::vector<std::string>& argv) {
+std::string resolved_case_text(const CaseSpec& spec, const ModelInstance& instance) {
   toml::table root;
   toml::table model;
-  if (!spec_.model.builtin.empty()) model.insert("builtin", spec_.model.builtin);
+  if (!spec.model.builtin.empty()) model.insert("builtin", spec.model.builtin);
   else {
     toml::array states;
-    for (const auto& s : model_.state_names) states.push_back(s);
+    for (const auto& s : instance.state_names) states.push_back(s);
     model.insert("states", states);
   }
   toml::table params;
-  for (std::size_t i = 0; i < model_.param_names.size(); ++i)
-    params.insert(model_.param_names[i], model_.params[static_cast<int>(i)]);
+  for (std::size_t i = 0; i < instance.param_names.size(); ++i)
+    params.insert(instance.param_names[i], instance.params[static_cast<int>(i)]);
   model.insert("parameters", params);
-  if (spec_.model.builtin.empty()) {
+  if (spec.model.builtin.empty()) {
     toml::table eqs;
-    for (const auto& [s, e] : spec_.model.equations) eqs.insert(s, e);
+    for (const auto& [s, e] : spec.model.equations) eqs.insert(s, e);
     model.insert("equations", eqs);
   } else {
     toml::table opts;
-    for (const auto& [k, v] : model_.options) opts.insert(k, *toml::parse("v = " + v).get("v"));
+    for (const auto& [k, v] : instance.options) opts.insert(k, *toml::parse("v = " + v).get("v"));
     model.insert("options", opts);
   }
   root.insert("model", model);
-  const auto& c = spec_.continuation;
+  const auto& c = spec.continuation;
   const cont::Settings& s = c.settings;
   toml::table ct;
   ct.insert("parameter", c.parameter);
   ct.insert("range", toml::array{c.lo, c.hi});
   toml::table start;
-  for (std::size_t i = 0; i < model_.state_names.size(); ++i) {
+  for (std::size_t i = 0; i < instance.state_names.size(); ++i) {
     double v = 0.0;
     for (const auto& [n, x] : c.start)
-      if (n == model_.state_names[i]) v = x;
-    start.insert(model_.state_names[i], v);
+      if (n == instance.state_names[i]) v = x;
+    start.insert(instance.state_names[i], v);
   }
   ct.insert("start", start);
   ct.insert("ds", s.ds);
@@ -299,23 +299,30 @@ void RunDirectory::write_manifest(const std::vector<std::string>& argv) {
   for (double v : s.at) at.push_back(v);
   ct.insert("at", at);
   toml::table per;
-  per.insert("enabled", spec_.periodic.enabled);
-  per.insert("ntst", spec_.periodic.ntst);
-  per.insert("ncol", spec_.periodic.ncol);
-  per.insert("max_points", spec_.periodic.max_points);
-  const auto range = spec_.periodic.range.value_or(std::make_pair(c.lo, c.hi));
+  per.insert("enabled", spec.periodic.enabled);
+  per.insert("ntst", spec.periodic.ntst);
+  per.insert("ncol", spec.periodic.ncol);
+  per.insert("max_points", spec.periodic.max_points);
+  const auto range = spec.periodic.range.value_or(std::make_pair(c.lo, c.hi));
   per.insert("range", toml::array{range.first, range.second});
   ct.insert("periodic", per);
   root.insert("continuation", ct);
   toml::table plot;
-  plot.insert("measure", spec_.plot.measure.empty() ? model_.default_measure : spec_.plot.measure);
-  plot.insert("units", spec_.plot.units);
+  plot.insert("measure", spec.plot.measure.empty() ? instance.default_measure : spec.plot.measure);
+  plot.insert("units", spec.plot.units);
   root.insert("plot", plot);
+  std::ostringstream os;
+  os << root;
+  return os.str();
+}
+
+void RunDirectory::write_manifest(const std::vector<std::string>& argv) {
   std::ostringstream os;
   os << "# Resolved case written by aerobif " << version() << " on " << now_iso() << "\n";
   os << "# source: " << spec_.path << "\n# command:";
   for (const auto& a : argv) os << ' ' << a;
-  os << "\n# Re-run exactly this case with: aerobif diagram manifest.toml\n\n" << root << "\n";
+  os << "\n# Re-run exactly this case with: aerobif diagram manifest.toml\n\n"
+     << resolved_case_text(spec_, model_) << "\n";
   write_atomically(dir_ / "manifest.toml", os.str());
 }
 

@@ -25,6 +25,10 @@ struct OrbitSummary {
 };
 OrbitSummary summarize_orbit(const cont::po::Orbit& orbit, const ModelInstance& model, int free);
 
+/// The case as resolved, every default filled in ([model], [continuation], [plot]), as TOML text:
+/// the body of manifest.toml (other commands append their own tables).
+std::string resolved_case_text(const CaseSpec& spec, const ModelInstance& model);
+
 class RunDirectory {
  public:
   /// Creates `dir` (and dir/branches); clears files of an earlier run there.
