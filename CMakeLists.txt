@@ -18,6 +18,11 @@ find_package(CLI11 REQUIRED)
 find_package(tomlplusplus REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(SUNDIALS 6 REQUIRED)
+# Design optimisation (aerobif optimize): NLopt (MIT/LGPL) and Ipopt (EPL, cmake/FindIpopt.cmake).
+# Ipopt must not be linked with GPL code in one binary: check `ldd aerobif` when adding a dependency.
+list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
+find_package(NLopt REQUIRED)
+find_package(Ipopt REQUIRED)
 
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 

@@ -259,6 +259,110 @@ PlotSpec read_plot(const Reader& r, const toml::table& root) {
   return p;
 }
 
+// ---- [optimize] (aerobif optimize) -------------------------------------------------------------
+OptimizeSpec read_optimize(const Reader& r, const toml::table& root, bool required) {
+  OptimizeSpec o;
+  const toml::node* node = root.get("optimize");
+  if (!node) {
+    if (required) r.fail("optimize", "missing table [optimize] (at least [optimize.design])");
+    return o;
+  }
+  o.present = true;
+  const toml::table& t = r.table(*node, "optimize");
+  r.only_keys(t, "optimize", {"objective", "method", "cost", "v_required", "supercritical", "l1_max",
+                              "max_evaluations", "tolerance", "l1_fd_step", "design"});
+  auto choice = [&](const char* key, std::string& out, std::initializer_list<const char*> allowed) {
+    const toml::node* v = t.get(key);
+    if (!v) return;
+    const std::string k = std::string("optimize.") + key;
+    out = r.string(*v, k);
+    std::string list;
+    for (const char* a : allowed) {
+      if (out == a) return;
+      list += fmt::format("{}\"{}\"", list.empty() ? "" : ", ", a);
+    }
+    r.fail(k, fmt::format("unknown value \"{}\" (expected one of {})", out, list));
+  };
+  choice("objective", o.objective, {"max_flutter", "min_cost"});
+  choice("method", o.method, {"bobyqa", "cobyla", "ipopt"});
+
+  const toml::node* design = t.get("design");
+  if (!design) r.fail("optimize.design", "missing table [optimize.design] (NAME = { bounds = [lo, hi], start = x })");
+  const toml::table& dt = r.table(*design, "optimize.design");
+  if (dt.empty()) r.fail("optimize.design", "empty: give at least one design parameter");
+  for (auto&& [k, v] : dt) {
+    DesignVariable d;
+    d.name = std::string(k.str());
+    const std::string key = "optimize.design." + d.name;
+    const toml::table& e = r.table(v, key);
+    r.only_keys(e, key, {"bounds", "start"});
+    const toml::node* b = e.get("bounds");
+    if (!b) r.fail(key + ".bounds", "missing: give [lo, hi]");
+    const toml::array& ba = r.array(*b, key + ".bounds");
+    if (ba.size() != 2) r.fail(key + ".bounds", "expected two numbers [lo, hi]");
+    d.lo = r.number(ba[0], key + ".bounds[0]");
+    d.hi = r.number(ba[1], key + ".bounds[1]");
+    if (!(d.lo < d.hi)) r.fail(key + ".bounds", "empty range: need lo < hi");
+    if (auto s = e.get("start")) {
+      d.start = r.number(*s, key + ".start");
+      if (*d.start < d.lo || *d.start > d.hi)
+        r.fail(key + ".start", fmt::format("{:g} lies outside the bounds [{:g}, {:g}]", *d.start, d.lo, d.hi));
+    }
+    o.design.push_back(std::move(d));
+  }
+  auto is_design = [&](const std::string& name) {
+    for (const auto& d : o.design)
+      if (d.name == name) return true;
+    return false;
+  };
+
+  if (auto v = t.get("cost")) {
+    if (o.objective != "min_cost") r.fail("optimize.cost", "applies to objective = \"min_cost\" only");
+    if (v->is_table()) {  // weights: the weighted sum of the design parameters
+      for (auto&& [k, w] : *v->as_table()) {
+        const std::string name(k.str()), key = "optimize.cost." + name;
+        if (!is_design(name)) r.fail(key, "not a design parameter (list it in [optimize.design])");
+        o.cost += fmt::format("{}({:.17g})*({})", o.cost.empty() ? "" : " + ", r.number(w, key), name);
+      }
+      if (o.cost.empty()) r.fail("optimize.cost", "empty table: give NAME = weight");
+    } else if (v->is_string()) {
+      o.cost = v->as_string()->get();
+    } else {
+      r.fail("optimize.cost", fmt::format("expected an expression (a string) or a table of weights, got {}",
+                                          Reader::type_name(*v)));
+    }
+  } else if (o.objective == "min_cost") {
+    r.fail("optimize.cost", "missing: objective \"min_cost\" needs a cost (an expression or a table of weights)");
+  }
+  if (auto v = t.get("v_required")) {
+    if (o.objective != "min_cost")
+      r.fail("optimize.v_required", "applies to objective = \"min_cost\" only (max_flutter maximises it)");
+    o.v_required = r.number(*v, "optimize.v_required");
+  } else if (o.objective == "min_cost") {
+    r.fail("optimize.v_required", "missing: objective \"min_cost\" needs the required flutter value");
+  }
+  if (auto v = t.get("supercritical")) o.supercritical = r.boolean(*v, "optimize.supercritical");
+  if (auto v = t.get("l1_max")) {
+    if (!o.supercritical) r.fail("optimize.l1_max", "applies with supercritical = true only");
+    o.l1_max = r.number(*v, "optimize.l1_max");
+  }
+  if (auto v = t.get("max_evaluations")) {
+    const long n = r.integer(*v, "optimize.max_evaluations");
+    if (n < 1 || n > 1000000) r.fail("optimize.max_evaluations", "must lie in [1, 1000000]");
+    o.max_evaluations = static_cast<int>(n);
+  }
+  if (auto v = t.get("tolerance")) {
+    o.tolerance = r.number(*v, "optimize.tolerance");
+    if (!(o.tolerance > 0 && o.tolerance < 1)) r.fail("optimize.tolerance", "must lie in (0, 1)");
+  }
+  if (auto v = t.get("l1_fd_step")) {
+    o.l1_fd_step = r.number(*v, "optimize.l1_fd_step");
+    if (!(o.l1_fd_step > 0 && o.l1_fd_step <= 0.1)) r.fail("optimize.l1_fd_step", "must lie in (0, 0.1]");
+  }
+  return o;
+}
+// ---- end [optimize] -----------------------------------------------------------------------------
+
 // ---- [simulate] (aerobif simulate) -------------------------------------------------------------
 SimulateSpec read_simulate(const Reader& r, const toml::table& root, bool required) {
   SimulateSpec sim;
@@ -438,7 +542,7 @@ CaseSpec read_case_file(const std::string& path, const std::vector<std::string>&
   }
   for (const std::string& o : overrides) apply_override(root, o, spec);
   const Reader r(path);
-  r.only_keys(root, "", {"model", "continuation", "plot", "simulate", "flutter", "sweep"});
+  r.only_keys(root, "", {"model", "continuation", "plot", "simulate", "flutter", "sweep", "optimize"});
   spec.model = read_model(r, root);
   spec.has_continuation = use == CaseUse::diagram || use == CaseUse::sweep || root.get("continuation") != nullptr;
   if (spec.has_continuation) spec.continuation = read_continuation(r, root, spec.periodic);
@@ -446,6 +550,7 @@ CaseSpec read_case_file(const std::string& path, const std::vector<std::string>&
   spec.simulate = read_simulate(r, root, use == CaseUse::simulate);
   spec.flutter = read_flutter(r, root);  // [flutter]
   if (spec.has_continuation) spec.sweep = read_sweep(r, root, spec.continuation, use == CaseUse::sweep);  // [sweep]
+  spec.optimize = read_optimize(r, root, use == CaseUse::optimize);  // [optimize]
   return spec;
 }
 

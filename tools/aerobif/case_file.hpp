@@ -13,6 +13,8 @@
 #include <cont/codim2/curve_continuer.hpp>
 #include <cont/settings.hpp>
 
+#include "aerobif/optimize_spec.hpp"
+
 namespace aerobif {
 
 /// [model]: a user-defined model (states, parameters, equations) or a built-in one.
@@ -66,7 +68,7 @@ struct SimulateSpec {
   long max_steps = 1'000'000;  ///< budget of internal steps over the run
 };
 /// What a case file is read for: `diagram` needs [continuation]; `simulate` needs [simulate].
-enum class CaseUse { diagram, simulate, flutter, sweep };
+enum class CaseUse { diagram, simulate, flutter, sweep, optimize };
 // ---- end [simulate] -----------------------------------------------------------------------------
 
 // ---- [flutter] (aerobif flutter) ---------------------------------------------------------------
@@ -105,6 +107,7 @@ struct CaseSpec {
   SimulateSpec simulate;         ///< [simulate]
   FlutterSpec flutter;           ///< [flutter]
   SweepSpec sweep;               ///< [sweep]
+  OptimizeSpec optimize;         ///< [optimize] (optimize_spec.hpp)
   /// Bare --set NAME=VALUE overrides: model parameters (checked against the model later).
   std::vector<std::string> set_parameters;
 };

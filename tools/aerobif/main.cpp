@@ -4,6 +4,7 @@
 //   aerobif flutter CASE.toml [--out DIR] [--set ...] [--quiet] [--no-plot] [--method state_space|k] [--units si|imperial]
 //   aerobif verify RUN_DIR/LABEL | RUN_DIR --branch ID --p VALUE [--solver rom] [--periods N] [--out DIR]
 //   aerobif sweep CASE.toml [--out DIR] [--set NAME=VALUE ...] [--jobs N] [--quiet] [--no-plot]
+//   aerobif optimize CASE.toml [--out DIR] [--set NAME=VALUE ...] [--quiet] [--no-plot]
 //   aerobif list RUN_DIR
 //   aerobif plot RUN_DIR [--measure NAME] [--units si|imperial]
 // Exit codes: 0 complete, 1 internal error, 2 bad input, 3 partial result.
@@ -12,6 +13,7 @@
 
 #include "aerobif/cmd_diagram.hpp"
 #include "aerobif/cmd_inspect.hpp"
+#include "aerobif/cmd_optimize.hpp"  // optimize
 #include "aerobif/cmd_simulate.hpp"
 #include "aerobif/cmd_sweep.hpp"  // sweep
 #include "aerobif/cmd_flutter.hpp"  // flutter
@@ -120,6 +122,22 @@ int main(int argc, char** argv) {
   sw->add_flag("--no-plot", sw_no_plot, "write the data only, no sweep.png/svg");
   // ---- end sweep ----
 
+  // ---- optimize (cmd_optimize.hpp) ----
+  OptimizeOptions optimize;
+  optimize.argv = diagram.argv;
+  auto* op = app.add_subcommand("optimize", "Flutter-margin design optimisation ([optimize] table): maximise the flutter "
+                                            "(Hopf) speed, or minimise a cost keeping it above a required value (and the "
+                                            "flutter supercritical), by NLopt BOBYQA/COBYLA or Ipopt with Hopf-point "
+                                            "sensitivities; history, result, plot");
+  op->add_option("case", optimize.case_file, "case file (TOML) with an [optimize] table")->required();
+  op->add_option("--out", optimize.out_dir, "output directory (default: runs/<case name>-optimize)");
+  op->add_option("--set", optimize.set,
+                 "override NAME=VALUE: a model parameter or a dotted key (e.g. optimize.method=ipopt)");
+  op->add_flag("--quiet,-q", optimize.quiet, "no progress and no summary on the terminal");
+  bool op_no_plot = false;
+  op->add_flag("--no-plot", op_no_plot, "write the data only, no optimize.png/svg");
+  // ---- end optimize ----
+
   std::string list_dir;
   auto* ls = app.add_subcommand("list", "List the labelled points of a run directory");
   ls->add_option("run_dir", list_dir, "run directory")->required();
@@ -161,6 +179,10 @@ int main(int argc, char** argv) {
     if (*sw) {  // sweep
       sweep.plot = !sw_no_plot;
       return run_sweep(sweep);
+    }
+    if (*op) {  // optimize
+      optimize.plot = !op_no_plot;
+      return run_optimize(optimize);
     }
     if (*ls) return run_list(list_dir);
     if (*pl) return run_plot(plot);
