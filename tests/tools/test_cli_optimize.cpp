@@ -1,4 +1,5 @@
-// `aerobif optimize`: an end-to-end run (history.csv streamed, optimize.json), the partial exit when the budget runs out, and the error paths of [optimize] (one line
+// `aerobif optimize`: an end-to-end run (history.csv streamed, optimize.json, manifest.toml that
+// re-runs), the partial exit when the budget runs out, and the error paths of [optimize] (one line
 // "FILE: KEY: reason", exit 2, nothing written).
 #include <doctest/doctest.h>
 
@@ -55,7 +56,7 @@ void expect_bad(const std::string& name, const std::string& text, std::initializ
 
 TEST_SUITE("cli-optimize") {
 
-TEST_CASE("optimize writes history.csv and optimize.json with the optimum") {
+TEST_CASE("optimize writes history.csv optimize.json and a manifest that re-runs to the same optimum") {
   Scratch s("optimize-run");
   s.write("case.toml", kModel + kOptimize);
   const auto r = s.run("optimize case.toml --out run --no-plot");
@@ -80,6 +81,11 @@ TEST_CASE("optimize writes history.csv and optimize.json with the optimum") {
   const std::string csv = clitest::slurp(s.dir / "run" / "history.csv");
   CHECK(csv.rfind("evaluation,iteration,a,b,flutter,omega,l1,cost,objective,feasible,ok,source", 0) == 0);
   CHECK(clitest::line_count(csv) == evaluations + 1);
+  // The manifest is the resolved case: it runs again, to the same result.
+  const auto r2 = s.run("optimize run/manifest.toml --out run2 --quiet --no-plot");
+  REQUIRE(r2.code == 0);
+  const auto doc2 = nlohmann::json::parse(clitest::slurp(s.dir / "run2" / "optimize.json"));
+  CHECK(doc2["result"]["flutter"].get<double>() == doctest::Approx(res["flutter"].get<double>()).epsilon(1e-12));
 }
 
 TEST_CASE("optimize exits 3 with the history written when max_evaluations runs out") {

@@ -8,6 +8,8 @@
 #include <fmt/format.h>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <sstream>
+#include <toml++/toml.h>
 
 #include "aerobif/case_file.hpp"
 #include "aerobif/input_error.hpp"
@@ -18,6 +20,7 @@
 #include "aerobif/output_files.hpp"
 #include "aerobif/plotting.hpp"
 #include "aerobif/progress.hpp"
+#include "aerobif/run_directory.hpp"
 #include "aerobif/version.hpp"
 
 namespace aerobif {
@@ -66,6 +69,29 @@ std::string design_text(const FlutterDesign& d, const cont::Vec& theta) {
   return s;
 }
 
+/// The [optimize] table as resolved (every default filled in), for manifest.toml.
+toml::table optimize_table(const FlutterDesign& d, const OptimizeSpec& o) {
+  toml::table t;
+  t.insert("objective", o.objective);
+  t.insert("method", o.method);
+  if (!o.cost.empty()) t.insert("cost", o.cost);
+  if (o.v_required) t.insert("v_required", *o.v_required);
+  t.insert("supercritical", o.supercritical);
+  if (o.supercritical) t.insert("l1_max", o.l1_max);
+  t.insert("max_evaluations", o.max_evaluations);
+  t.insert("tolerance", o.tolerance);
+  t.insert("l1_fd_step", o.l1_fd_step);
+  toml::table design;
+  for (int k = 0; k < d.n(); ++k) {
+    toml::table e;
+    e.insert("bounds", toml::array{d.lower()[k], d.upper()[k]});
+    e.insert("start", d.start()[k]);
+    design.insert(d.names()[static_cast<std::size_t>(k)], e);
+  }
+  t.insert("design", design);
+  return t;
+}
+
 }  // namespace
 
 int run_optimize(const OptimizeOptions& opt) {
@@ -85,8 +111,20 @@ int run_optimize(const OptimizeOptions& opt) {
   // The input is sound: from here on results are written as they come.
   const fs::path dir = opt.out_dir.empty() ? fs::path("runs") / (spec.name + "-optimize") : fs::path(opt.out_dir);
   fs::create_directories(dir);
-  for (const char* f : {"history.csv", "optimize.json", "optimize.png", "optimize.svg"})
+  for (const char* f : {"history.csv", "optimize.json", "optimize.png", "optimize.svg", "manifest.toml"})
     fs::remove(dir / f);
+  {
+    std::ostringstream m;
+    m << "# Resolved case written by aerobif " << version() << " on " << now_iso() << "\n# source: " << spec.path
+      << "\n# command:";
+    for (const auto& a : opt.argv) m << ' ' << a;
+    m << "\n# Re-run exactly this optimisation with: aerobif optimize manifest.toml\n\n"
+      << resolved_case_text(spec, model) << "\n\n";
+    toml::table root;
+    root.insert("optimize", optimize_table(design, os));
+    m << root << "\n";
+    write_atomically(dir / "manifest.toml", m.str());
+  }
   std::ofstream csv(dir / "history.csv");
   csv << "evaluation,iteration";
   for (const auto& n : design.names()) csv << ',' << n;

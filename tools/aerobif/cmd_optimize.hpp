@@ -10,7 +10,8 @@
 // nearest design already solved, and falls back to a one-parameter diagram over
 // [continuation].range (optimize_problem.hpp).
 // Writes DIR/history.csv (one row per design evaluated, flushed as it goes), DIR/optimize.json
-// (settings, history, result, status) and DIR/optimize.png/.svg (tools/plot/plot_optimize.py).
+// (settings, history, result, status), DIR/manifest.toml (the case resolved: re-runs the same
+// optimisation) and DIR/optimize.png/.svg (tools/plot/plot_optimize.py).
 // Exit codes: 0 converged to a feasible design; 2 bad input (nothing written; also when the start
 // design has no flutter point); 3 stopped early or ended infeasible (everything so far written).
 #pragma once
@@ -25,7 +26,7 @@ struct OptimizeOptions {
   std::vector<std::string> set;  ///< --set NAME=VALUE
   bool quiet = false;
   bool plot = true;
-  std::vector<std::string> argv;  ///< the command line (recorded in optimize.json)
+  std::vector<std::string> argv;  ///< the command line, for optimize.json and manifest.toml
 };
 
 /// Runs the command; returns the exit code (InputError propagates to main, exit 2).

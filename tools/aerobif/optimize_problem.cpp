@@ -87,15 +87,7 @@ FlutterDesign::FlutterDesign(const CaseSpec& spec, ModelInstance model) : spec_(
   if (o.v_required) constraint_names_.push_back("flutter");
   if (o.supercritical) constraint_names_.push_back("l1");
 
-  guess_ = cont::Vec::Zero(model_.system->dim());
-  const auto& st = spec_.continuation.start;
-  for (const auto& [name, value] : st) {
-    const int k = model_.state_index(name);
-    if (k < 0) throw InputError(spec_.path, "continuation.start." + name, "unknown state");
-    guess_[k] = value;
-  }
-  if (!st.empty() && static_cast<int>(st.size()) != model_.system->dim())
-    throw InputError(spec_.path, "continuation.start", "partial table: give every state or none");
+  guess_ = start_vector(spec_, model_);  // [continuation].start, checked
 }
 
 FlutterDesign::~FlutterDesign() = default;
