@@ -264,6 +264,7 @@ SweepJob prepare(const SweepOptions& opt) {
     m.index = job.family ? static_cast<int>(i) + 1 : 0;
     m.set = sets[i];
     m.spec = spec;
+    m.lpc_curves = spec.periodic.enabled;  // LPC curves need cycles; the diagrams do not
     m.spec.periodic.enabled = false;
     m.model = make_model(spec);  // a fresh instance per member: systems are not thread-safe
     for (const auto& [name, v] : m.set) m.model.params[m.model.param_index(name)] = v;

@@ -8,6 +8,7 @@
 
 #include <cont/codim2/curve_continuer.hpp>
 #include <cont/codim2/curve_problems.hpp>
+#include <cont/codim2/lpc_sweep.hpp>
 #include <cont/equilibrium_run.hpp>
 
 #include "aerobif/input_error.hpp"
@@ -219,9 +220,30 @@ void plan_member(SweepMember& m, const std::vector<double>& values) {
   }
 }
 
-std::vector<cont::Curve> cycle_fold_curves(const SweepMember&, const std::vector<cont::Curve>&, cont::Labeler&,
-                                           const SweepObserver&) {
-  return {};  // LPC curves: to come (the lead's periodic codim-2 work)
+std::vector<cont::Curve> cycle_fold_curves(const SweepMember& m, const std::vector<cont::Curve>& curves,
+                                           cont::Labeler& labels, const SweepObserver& obs) {
+  if (!m.lpc_curves) return {};
+  const cont::CurveSettings& c2 = m.spec.sweep.curve;
+  cont::po::PeriodicSettings ps;
+  ps.ntst = m.spec.periodic.ntst;
+  ps.ncol = m.spec.periodic.ncol;
+  const auto range = m.spec.periodic.range.value_or(std::pair{m.spec.continuation.lo, m.spec.continuation.hi});
+  ps.p_min = range.first;
+  ps.p_max = range.second;
+  cont::LpcCurveSettings cs;
+  cs.pa_min = c2.pa_min, cs.pa_max = c2.pa_max, cs.pb_min = c2.pb_min, cs.pb_max = c2.pb_max;
+  cs.ds = c2.ds;
+  cs.ds_max = c2.ds_max;
+  cs.max_points = std::min(c2.max_points, m.spec.periodic.max_points);
+  int n_gh = 0;
+  for (const auto& c : curves)
+    for (const auto& sp : c.special) n_gh += c.type == cont::PointType::HB && sp.type == cont::PointType::GH;
+  if (n_gh == 0) return {};
+  if (obs.progress) obs.progress(m, fmt::format("fold-of-cycles curves from {} GH point(s)", n_gh));
+  return cont::lpc_curves_from_gh(m.model.system, m.model.params, m.pa, m.pb, curves, ps, cs, labels,
+                                  [&](const std::string& s) {
+                                    if (obs.message) obs.message(m, s);
+                                  });
 }
 
 void run_member(SweepMember& m, const std::vector<std::string>& argv, const SweepObserver& obs) {

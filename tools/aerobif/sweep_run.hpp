@@ -42,6 +42,9 @@ struct SweepMember {
   std::filesystem::path root;  ///< where this member writes (the sweep directory, or members/<index>)
   std::string rel;             ///< root relative to the sweep directory ("" or "members/2/")
   std::vector<SweepDiagram> diagrams;
+  /// Fold-of-cycles curves from the GH points of the Hopf curves ([continuation.periodic]
+  /// enabled, the default).
+  bool lpc_curves = true;
   // Results (changed only through SweepObserver::commit while the member runs).
   std::vector<cont::Curve> curves;
   std::vector<std::string> warnings;
@@ -70,13 +73,10 @@ void plan_member(SweepMember& member, const std::vector<double>& values);
 /// trouble (it becomes a warning and complete = false); `argv` goes into the manifests.
 void run_member(SweepMember& member, const std::vector<std::string>& argv, const SweepObserver& observer);
 
-/// The hook where fold-of-cycles (LPC) curves will join the sweep: given the member and the
-/// curves computed so far (HB and LP, in id order), return the LPC curves (type LPC) through the
-/// LPC points of the member's LCO branches, each curve once (a point on a curve already in
-/// `curves` or in the result goes to that curve's `from`). The caller numbers them, writes their
-/// CSV and adds them to sweep.json (points with a finite data.period also get period, min and
-/// max there). Not implemented yet: it returns nothing. The engine's cont::lpc_curves_from_gh
-/// (cont/codim2/lpc_sweep.hpp: an LPC curve born at every GH of the Hopf curves) fits here.
+/// Fold-of-cycles (LPC) curves: one born at every GH point of the Hopf curves in `curves`, by
+/// switching there (cont/codim2/lpc_sweep.hpp), with the collocation settings of
+/// [continuation.periodic] and the curve bounds and steps of [sweep]. The caller numbers them,
+/// writes their CSV and adds them to sweep.json. Nothing when member.lpc_curves is false.
 std::vector<cont::Curve> cycle_fold_curves(const SweepMember& member, const std::vector<cont::Curve>& curves,
                                            cont::Labeler& labels, const SweepObserver& observer);
 
