@@ -58,3 +58,24 @@ add_test(NAME "long: sweep hgw-sweep-betaeta with 4+4+4 modes"
                  --set model.options.modes_v=4 --set model.options.modes_w=4 --set model.options.modes_phi=4
                  --out ${PROJECT_BINARY_DIR}/long-runs/hgw-sweep-betaeta --quiet --no-plot)
 set_tests_properties("long: sweep hgw-sweep-betaeta with 4+4+4 modes" PROPERTIES LABELS long TIMEOUT 3600)
+
+# Verification by a second method (issue 4): labelled LCO points of those diagrams checked by time
+# integration, each after its diagram (fixture): start on the stored orbit, "verdict: confirmed"
+# when the settled period and every peak-to-peak amplitude agree with the orbit to 1e-3 (measured:
+# 1e-5). A few seconds each; notebooks-data/verify_lco.md has the full comparison.
+foreach(case hgw-fig7b hgw-fig10-ar33 hgw-fig10-ar40)
+  set_tests_properties("long: diagram ${case}" PROPERTIES FIXTURES_SETUP long-diagram-${case})
+endforeach()
+foreach(point hgw-fig7b/LPC1 hgw-fig7b/LPC5 hgw-fig10-ar33/EP2 hgw-fig10-ar40/NS1)
+  string(REPLACE "/" ";" parts ${point})
+  list(GET parts 0 case)
+  add_test(NAME "long: verify ${point}"
+           COMMAND aerobif verify ${PROJECT_BINARY_DIR}/long-runs/${point} --no-plot)
+  set_tests_properties("long: verify ${point}" PROPERTIES LABELS long TIMEOUT 3600
+                       FIXTURES_REQUIRED long-diagram-${case} PASS_REGULAR_EXPRESSION "verdict: confirmed")
+endforeach()
+# A point between labels, from the perturbed equilibrium (Fig. 10 AR 33 at 72.2 ft/s).
+add_test(NAME "long: verify hgw-fig10-ar33 branch 2 at V = 22 m/s"
+         COMMAND aerobif verify ${PROJECT_BINARY_DIR}/long-runs/hgw-fig10-ar33 --branch 2 --p 22 --no-plot)
+set_tests_properties("long: verify hgw-fig10-ar33 branch 2 at V = 22 m/s" PROPERTIES LABELS long TIMEOUT 3600
+                     FIXTURES_REQUIRED long-diagram-hgw-fig10-ar33 PASS_REGULAR_EXPRESSION "verdict: confirmed")

@@ -4,6 +4,10 @@
 // stable cycle (subcritical hysteresis); an unstable equilibrium grows at Re(lambda); bad input is a
 // one-line error with nothing written; a failing integration keeps its data (exit 3); the HGW LCO
 // at 70 ft/s (targets.md row 17) is confirmed from its orbit and from the perturbed equilibrium.
+// From a perturbed equilibrium: the linear growth time near a Hopf point is allowed for; a stable
+// equilibrium beside a stable LCO is consistent; quantities repeating only over several periods
+// (a weakly damped mode beating with the LCO) are not settled; a bracket whose stability changes
+// with no special point is decided by the simulation.
 #include <doctest/doctest.h>
 
 #include <chrono>
@@ -350,5 +354,145 @@ units = "imperial"
             << vb["relative_difference"]["max"].get<double>() << " ("
             << vb["relative_difference"]["worst"].get<std::string>() << "), run of "
             << vb["runs"][0]["integration"]["t_reached"].get<double>() << " s");
+  }
+}
+
+TEST_CASE("verify from the perturbed equilibrium allows the linear growth time near a Hopf point") {
+  // Brusselator at b = 2.1: Re(lambda) = (b - 1 - a^2)/2 = 0.05, period 6.32. From delta = 1e-5 the
+  // oscillation needs ln(A/delta)/0.05 ~ 210 (33 periods) to reach the LCO: more than the
+  // default longest run of 10 x --periods 3, so that many periods are added to it.
+  Scratch s("verify-growth");
+  s.write("bru.toml", kBrusselator);
+  REQUIRE(s.run("diagram bru.toml --out run --quiet --no-plot").code == 0);
+  const auto r = s.run("verify run --branch 2 --p 2.1 --periods 3 --quiet --no-plot");
+  CAPTURE(r.err);
+  REQUIRE(r.code == 0);
+  const json v = json::parse(clitest::slurp(s.dir / "run/verify-b2-p2.1/verify.json"));
+  CHECK(v["equilibrium"]["rightmost_eigenvalue"][0].get<double>() == doctest::Approx(0.05).epsilon(1e-8));
+  CHECK(v["equilibrium"]["stable"] == false);
+  const int growth = v["inputs"]["growth_periods"];
+  CHECK(growth >= 30);
+  CHECK(growth <= 36);
+  CHECK(v["inputs"]["max_periods"] == 30 + growth);
+  CHECK(v["verdict"]["result"] == "confirmed");
+  CHECK(v["relative_difference"]["period"].get<double>() <= 1e-6);
+
+  {  // an explicit --max-periods is kept: the run ends while still growing
+    const auto rs = s.run("verify run --branch 2 --p 2.1 --periods 3 --max-periods 30 --out short --quiet --no-plot");
+    REQUIRE(rs.code == 0);
+    const json vs = json::parse(clitest::slurp(s.dir / "short/verify.json"));
+    CHECK(!vs["inputs"].contains("growth_periods"));
+    CHECK(vs["inputs"]["max_periods"] == 30);
+    CHECK(vs["runs"][0]["outcome"]["kind"] == "grows");
+    CHECK(vs["verdict"]["result"] == "not_confirmed");
+  }
+}
+
+TEST_CASE("verify a stable LCO beside a stable equilibrium: the perturbed equilibrium returns and that is consistent") {
+  // Bautin at mu = -0.1: the equilibrium (lambda = -0.1 +- i) and the large cycle are both stable.
+  Scratch s("verify-bistable");
+  s.write("bautin.toml", kBautin);
+  REQUIRE(s.run("diagram bautin.toml --out run --quiet --no-plot").code == 0);
+  const auto r = s.run("verify run --branch 2 --p -0.1 --quiet --no-plot");
+  CAPTURE(r.err);
+  REQUIRE(r.code == 0);
+  const json v = json::parse(clitest::slurp(s.dir / "run/verify-b2-p-0.1/verify.json"));
+  CHECK(v["branch_values"]["stable"] == true);
+  CHECK(v["equilibrium"]["stable"] == true);
+  CHECK(v["runs"][0]["outcome"]["kind"] == "equilibrium");
+  CHECK(v["verdict"]["result"] == "consistent");
+  CHECK(v["verdict"]["text"].get<std::string>().find("continuation.at = [-0.1]") != std::string::npos);
+
+  {  // a run too short to settle: back within 1 % of the start's distance, reported as returning
+    // (e^(-0.1 t) from the last quarter of 12 periods on: 3.5e-3)
+    const auto rs = s.run("verify run --branch 2 --p -0.1 --periods 12 --max-periods 12 --out short --quiet --no-plot");
+    REQUIRE(rs.code == 0);
+    const json vs = json::parse(clitest::slurp(s.dir / "short/verify.json"));
+    const json& out = vs["runs"][0]["outcome"];
+    CHECK(vs["runs"][0]["settled"]["kind"] == "transient");
+    CHECK(out["kind"] == "decays");
+    CHECK(out["text"].get<std::string>().find("returning to the equilibrium") != std::string::npos);
+    CHECK(out["distance_to_equilibrium"].get<double>() <= 1e-2 * 1e-5);
+    CHECK(vs["verdict"]["result"] == "consistent");
+  }
+}
+
+TEST_CASE("verify a point where the branch changes stability between two points with no special point") {
+  // The Brusselator's stable LCO branch with the stability flag of one point turned off, as when a
+  // Floquet multiplier leaves the unit circle undetected: the bracket's stability is not known and
+  // the simulation decides it.
+  Scratch s("verify-stability-change");
+  s.write("bru.toml", kBrusselator);
+  REQUIRE(s.run("diagram bru.toml --out run --quiet --no-plot").code == 0);
+  json diagram = json::parse(clitest::slurp(s.dir / "run/diagram.json"));
+  bool flipped = false;
+  for (json& br : diagram["branches"])
+    if (br["id"] == 2) {
+      json& pts = br["points"];
+      for (std::size_t k = 0; k + 1 < pts.size() && !flipped; ++k)
+        if ((pts[k]["p"].get<double>() - 2.3) * (pts[k + 1]["p"].get<double>() - 2.3) <= 0) {
+          pts[k + 1]["stable"] = false;
+          flipped = true;
+        }
+    }
+  REQUIRE(flipped);
+  s.write("run/diagram.json", diagram.dump());
+  const auto r = s.run("verify run --branch 2 --p 2.3 --quiet --no-plot");
+  CAPTURE(r.err);
+  REQUIRE(r.code == 0);
+  const json v = json::parse(clitest::slurp(s.dir / "run/verify-b2-p2.3/verify.json"));
+  CHECK(v["branch_values"]["stable"] == false);
+  CHECK(v["branch_values"]["stability_changes_in_bracket"] == true);
+  CHECK(v["verdict"]["result"] == "confirmed");
+  CHECK(v["verdict"]["text"].get<std::string>().find("changes stability") != std::string::npos);
+  CHECK(v["relative_difference"]["period"].get<double>() <= 1e-3);
+}
+
+TEST_CASE("verify does not accept a motion that repeats only over several periods of the branch") {
+  // A supercritical Hopf normal form (x, y: cycle r = sqrt(mu), period 2 pi) drives a weakly damped
+  // oscillator (z, w) of frequency 1/4: its free motion, started while the cycle grows from the
+  // perturbed equilibrium, decays only like exp(-zeta t / 8) and repeats every 4 periods of the
+  // cycle. Over 40 periods z and w are periodic with 8 pi, not with the branch's 2 pi.
+  Scratch s("verify-slower");
+  s.write("slow.toml", R"(
+[model]
+states = ["x", "y", "z", "w"]
+[model.parameters]
+mu = -0.5
+zeta = 1e-5
+[model.equations]
+x = "x*(mu - x^2 - y^2) - y"
+y = "y*(mu - x^2 - y^2) + x"
+z = "w"
+w = "-0.0625*z - 0.5*zeta*w + x"
+[continuation]
+parameter = "mu"
+range     = [-0.5, 1.5]
+)");
+  REQUIRE(s.run("diagram slow.toml --out run --quiet --no-plot").code == 0);
+  const auto r = s.run("verify run --branch 2 --p 0.2 --periods 10 --max-periods 40 --quiet --no-plot");
+  CAPTURE(r.err);
+  REQUIRE(r.code == 0);
+  const json v = json::parse(clitest::slurp(s.dir / "run/verify-b2-p0.2/verify.json"));
+  const json& q = v["runs"][0]["settled"]["quantities"];
+  CHECK(q["x"]["period"].get<double>() == doctest::Approx(2 * M_PI).epsilon(1e-8));
+  CHECK(q["z"]["period"].get<double>() == doctest::Approx(8 * M_PI).epsilon(1e-6));
+  // Run to the longest allowed (extended while so), then not confirmed rather than a period mismatch.
+  CHECK(v["runs"][0]["integration"]["t_reached"].get<double>() == doctest::Approx(40 * 2 * M_PI).epsilon(1e-6));
+  CHECK(v["simulated"]["slower_quantities"] == json({"z", "w"}));
+  CHECK(v["verdict"]["result"] == "not_confirmed");
+  CHECK(v["verdict"]["text"].get<std::string>().find("repeats only every") != std::string::npos);
+
+  {  // at mu = 1 the free motion is larger: not settled, reported near the branch's LCO
+    const auto r1 = s.run("verify run --branch 2 --p 1.0 --periods 10 --max-periods 40 --quiet --no-plot");
+    REQUIRE(r1.code == 0);
+    const json v1 = json::parse(clitest::slurp(s.dir / "run/verify-b2-p1.0/verify.json"));
+    const json& out = v1["runs"][0]["outcome"];
+    CHECK(v1["runs"][0]["settled"]["kind"] == "transient");
+    REQUIRE(out.contains("near"));
+    CHECK(out["near"]["branch"] == 2);
+    CHECK(out["near"]["stable"] == true);
+    CHECK(out["near"]["relative_difference"].get<double>() <= 1e-4);
+    CHECK(out["text"].get<std::string>().find("near the stable LCO of branch 2") != std::string::npos);
   }
 }

@@ -47,6 +47,16 @@ constexpr int kSamplesPerPeriod = 200;   ///< output samples per reference perio
 constexpr int kOrbitSamplesPerInterval = 32;  ///< sampling of the collocation orbit for its extremes
 /// A periodic outcome is "the LCO of branch B" when its amplitude is within 1 % of B's at p.
 constexpr double kMatchTolerance = 1e-2;
+/// A run that has not settled is reported as near the LCO of branch B within 5 % of B's amplitude.
+constexpr double kNearTolerance = 5e-2;
+/// Among the LCOs matching a settled motion, a stable one this close is preferred (see nearest_lco).
+constexpr double kStableMatch = 1e-3;
+/// A run is over as "grows without bound" beyond this many times max(1, |u_eq|, the orbit's
+/// amplitude) from the equilibrium, or when its integration fails out there: the HGW's beam and
+/// stall terms blow up in finite time at a few hundred times its LCO amplitudes.
+constexpr double kEscapeFactor = 100.0;
+/// Step budget of the integrator: this many steps per shortest oscillation period of the diagram.
+constexpr long kStepsPerPeriod = 5000;
 
 std::atomic<bool> g_interrupted{false};
 extern "C" void on_sigint_verify(int) { g_interrupted = true; }
@@ -186,11 +196,28 @@ Leading leading_mode(const cont::System& sys, const cont::Vec& u, const cont::Ve
 // ---- orbits and branch values --------------------------------------------------------------------
 
 /// Values of a branch (or of an orbit) at p: period, extremes of every state and monitor.
+/// The largest |Floquet multiplier| of an orbit other than the trivial one (the one nearest 1):
+/// how slowly a nearby motion approaches (or leaves) it. NaN without multipliers.
+double slowest_multiplier(const json& point) {
+  if (!point.contains("multipliers_abs") || !point["multipliers_abs"].is_array()) return kNaN;
+  std::vector<double> m;
+  for (const json& x : point["multipliers_abs"])
+    if (x.is_number()) m.push_back(x.get<double>());
+  if (m.size() < 2) return kNaN;
+  const auto trivial = std::min_element(m.begin(), m.end(), [](double a, double b) { return std::abs(a - 1) < std::abs(b - 1); });
+  m.erase(trivial);
+  return *std::max_element(m.begin(), m.end());
+}
+
 struct BranchValues {
   int branch = 0;
   double p = kNaN;
   double period = kNaN;
+  double slowest = kNaN;  ///< slowest_multiplier (interpolated: the larger of the two points')
   bool stable = false;
+  /// Interpolated: the two branch points around p differ in stability, with no special point
+  /// between them (a multiplier left the unit circle undetected): the stability at p is not known.
+  bool stability_changes = false;
   cont::Vec min, max;  ///< per name (states, then monitors)
   std::string source;  ///< "orbit" (sampled collocation orbit) | "interpolated"
   std::string interpolation;  ///< linear | quadratic | cubic
@@ -332,6 +359,8 @@ std::vector<BranchValues> interpolate_periodic(const json& br, const Context& c,
     const json& a = pts[static_cast<std::size_t>(i)];
     const json& b = pts[static_cast<std::size_t>(i + 1)];
     v.stable = a.value("stable", false) && b.value("stable", false);
+    v.stability_changes = a.value("stable", false) != b.value("stable", false);
+    v.slowest = std::max(slowest_multiplier(a), slowest_multiplier(b));
     auto interp = [&](const std::vector<int>& idx, double& period, cont::Vec& lo, cont::Vec& hi) {
       const std::vector<double> w = lagrange(ps, idx, p);
       period = 0.0;
@@ -352,7 +381,9 @@ std::vector<BranchValues> interpolate_periodic(const json& br, const Context& c,
     interp({i, i + 1}, v.linear_period, v.linear_min, v.linear_max);
     out.push_back(std::move(v));
   }
-  std::stable_sort(out.begin(), out.end(), [](const BranchValues& x, const BranchValues& y) { return x.stable > y.stable; });
+  // Stable brackets first, then those whose stability changes inside, then unstable ones.
+  auto rank = [](const BranchValues& x) { return x.stable ? 0 : x.stability_changes ? 1 : 2; };
+  std::stable_sort(out.begin(), out.end(), [&](const BranchValues& x, const BranchValues& y) { return rank(x) < rank(y); });
   return out;
 }
 
@@ -412,7 +443,44 @@ struct IntegrationPlan {
   bool extend_when_decaying = true;  ///< false for equilibrium checks (decay is the answer)
   cont::Vec centre;     ///< escape test: |u − centre|∞ > bound ends the run as "grows"
   double bound = INFINITY;
+  /// The shortest oscillation period of the diagram (2π/ω of its Hopf points, its LCO periods) or
+  /// t_ref if shorter: the step budget is per such period, since a long-period orbit of a model
+  /// with faster modes (the HGW's in-plane LCOs, 6–19 s, over its 1.5 s torsion) needs the steps
+  /// of the fast motion.
+  double t_fast = INFINITY;
+  /// The period the run should settle to (the branch's), NaN when none is expected. A motion that
+  /// repeats only over several such periods (a weakly damped mode at another frequency still
+  /// beating with the LCO) has not settled on the branch's orbit: the run goes on.
+  double expected_period = kNaN;
+  /// The slowest nontrivial Floquet multiplier of the expected orbit and the state with the largest
+  /// amplitude on it: a run approaching a weakly attracting LCO (|mu| near 1, as next to a Hopf
+  /// point) changes its amplitude by only (1 - |mu|) x its remaining distance per period, so cycles
+  /// repeating to cycle_tolerance do not yet mean it is there. Settled only when the remaining
+  /// distance this implies, remaining_distance(), is below cycle_tolerance too.
+  double slowest = kNaN;
+  int main_state = -1;
 };
+
+/// Relative distance from the limit cycle implied by the amplitude change per period of the main
+/// state and the slowest multiplier (monotone approach: change = (1 - |mu|) x distance); 0 when
+/// not applicable (no multiplier, unstable orbit, not periodic).
+double remaining_distance(const std::vector<cont::Settled>& settled, const IntegrationPlan& plan) {
+  if (!(plan.slowest < 1) || plan.main_state < 0 || static_cast<std::size_t>(plan.main_state) >= settled.size()) return 0.0;
+  const cont::Settled& s = settled[static_cast<std::size_t>(plan.main_state)];
+  if (s.kind != cont::SettleKind::periodic || !std::isfinite(s.amplitude_change)) return 0.0;
+  const double per_period = s.amplitude_change / std::max(1, s.cycles - 1);
+  return per_period / std::max(1.0 - plan.slowest, 1e-4);
+}
+
+/// Quantities (states and monitors) whose settled period is a multiple (> 1.5 x) of `period`.
+std::vector<int> slower_quantities(const std::vector<cont::Settled>& settled, double period) {
+  std::vector<int> out;
+  if (!(period > 0)) return out;
+  for (std::size_t i = 0; i < settled.size(); ++i)
+    if (settled[i].kind == cont::SettleKind::periodic && settled[i].period > 1.5 * period)
+      out.push_back(static_cast<int>(i));
+  return out;
+}
 
 void analyse(RunOutput& r, const Context& c, const IntegrationPlan& plan) {
   r.settled.clear();
@@ -447,9 +515,11 @@ RunOutput integrate_run(const RunSetup& setup, const Context& c, const Integrati
   io.atol = plan.atol;
   io.method = cont::Method::bdf;
   io.dt_output = plan.t_ref / kSamplesPerPeriod;
-  // Budget per chunk: 5000 internal steps per period is ~10x what the HGW and the test models need
-  // at rtol 1e-10; a run creeping towards a singularity stops in seconds instead of hours.
-  io.max_steps = std::max<long>(100'000, 5'000L * plan.periods);
+  // Budget per chunk: 5000 internal steps per period (of the fastest oscillation of the diagram) is
+  // ~3x what the HGW needs at rtol 1e-10 (up to 1300 steps/s) and ~10x what the test models need;
+  // a run creeping towards a singularity stops in seconds instead of hours.
+  const double t_step = std::min(plan.t_ref, plan.t_fast);
+  io.max_steps = std::max<long>(100'000, static_cast<long>(std::ceil(kStepsPerPeriod * chunk / t_step)));
   cont::Vec mon, row(n + nm);
   bool skip_first = false;
   std::size_t unflushed = 0;
@@ -502,13 +572,22 @@ RunOutput integrate_run(const RunSetup& setup, const Context& c, const Integrati
     r.u_final = res.u_final;
     r.status = res.status;
     r.message = res.message;
+    if (!res.ok() && !r.escaped && plan.centre.size() == res.u_final.size() && res.u_final.allFinite() &&
+        (res.u_final - plan.centre).lpNorm<Eigen::Infinity>() > plan.bound) {
+      // The integrator gave up out there: the motion diverged (between two output samples).
+      r.escaped = true;
+      r.t_escape = res.t_reached;
+    }
     if (!res.ok()) {
       r.interrupted = res.status == cont::IntegrateStatus::stopped && !r.escaped;
       if (r.interrupted) r.message = "interrupted";
       break;
     }
     analyse(r, c, plan);
-    if (r.overall.kind != cont::SettleKind::transient) break;
+    const bool slower = r.overall.kind == cont::SettleKind::periodic &&
+                        !slower_quantities(r.settled, plan.expected_period).empty();
+    const bool approaching = remaining_distance(r.settled, plan) > plan.settle.cycle_tolerance;
+    if (r.overall.kind != cont::SettleKind::transient && !slower && !approaching) break;
     if (!plan.extend_when_decaying && r.overall.trend == cont::Trend::decaying) break;
     if (res.t_reached >= r.t_max * (1 - 1e-12)) break;
     t = res.t_reached;
@@ -522,6 +601,26 @@ RunOutput integrate_run(const RunSetup& setup, const Context& c, const Integrati
 
 // ---- what a run did ------------------------------------------------------------------------------
 
+struct Nearest {
+  BranchValues lco;
+  double rel = kNaN;  ///< relative difference of the peak-to-peak amplitude of the measure
+};
+
+/// The LCO of the diagram at the run's parameter whose peak-to-peak amplitude of name mi is nearest
+/// to `a`, if within `within` (relative). A stable one within kStableMatch is taken first: a settled
+/// motion is an attractor, and at a fold of cycles (LPC) the stable and the unstable orbit meet.
+std::optional<Nearest> nearest_lco(const Context& c, double a, int mi, double within) {
+  std::optional<Nearest> best;
+  auto key = [](const Nearest& x) { return std::pair{!(x.lco.stable && x.rel <= kStableMatch), x.rel}; };
+  for (BranchValues& v : periodic_candidates(c, c.params[c.free])) {
+    const double d = rel_diff(a, v.p2p()[mi]);
+    if (!std::isfinite(d) || d > within) continue;
+    Nearest cand{std::move(v), d};
+    if (!best || key(cand) < key(*best)) best = std::move(cand);
+  }
+  return best;
+}
+
 /// Where a run went.
 struct Outcome {
   std::string kind;  ///< equilibrium | other_equilibrium | periodic | grows | decays | irregular | failed
@@ -530,6 +629,7 @@ struct Outcome {
   cont::Vec p2p;     ///< per name, over the settled window
   std::optional<BranchValues> match;  ///< periodic: the nearest LCO of the diagram at p
   double match_rel = kNaN;
+  std::optional<Nearest> near;  ///< not settled: the LCO of the diagram it is closest to (within 5 %)
   double distance = kNaN;  ///< equilibrium: |u_end − u_eq|∞
 };
 
@@ -542,6 +642,9 @@ Outcome classify(const RunOutput& r, const Context& c, const cont::Vec& u_eq, do
   if (r.escaped) {
     o.kind = "grows";
     o.text = fmt::format("grows without bound (left |u - u_eq| <= {:.3g} at t = {:.6g}{})", bound, r.t_escape, tunit);
+    if (r.status != cont::IntegrateStatus::stopped && r.status != cont::IntegrateStatus::complete)
+      o.text += fmt::format("; the integration stopped there ({}: {}, |u - u_eq| = {:.3g})", cont::to_string(r.status),
+                            r.message, (r.u_final - u_eq).lpNorm<Eigen::Infinity>());
     return o;
   }
   if (r.failed()) {
@@ -565,12 +668,9 @@ Outcome classify(const RunOutput& r, const Context& c, const cont::Vec& u_eq, do
       o.kind = "periodic";
       o.period = r.overall.period;
       o.text = fmt::format("periodic, period {:.8g}{}, peak-to-peak {} {:.6g}", o.period, tunit, mname, o.p2p[mi]);
-      for (const BranchValues& v : periodic_candidates(c, c.params[c.free])) {
-        const double d = rel_diff(o.p2p[mi], v.p2p()[mi]);
-        if (std::isfinite(d) && d <= kMatchTolerance && (!o.match || d < o.match_rel)) {
-          o.match = v;
-          o.match_rel = d;
-        }
+      if (auto m = nearest_lco(c, o.p2p[mi], mi, kMatchTolerance)) {
+        o.match = m->lco;
+        o.match_rel = m->rel;
       }
       if (o.match)
         o.text += fmt::format(" - the {} LCO of branch {} at this {} ({:.6g}, rel. diff {})",
@@ -578,11 +678,41 @@ Outcome classify(const RunOutput& r, const Context& c, const cont::Vec& u_eq, do
                               fmt_rel(o.match_rel));
       return o;
     }
-    case cont::SettleKind::transient:
+    case cont::SettleKind::transient: {
       o.kind = r.overall.trend == cont::Trend::growing ? "grows" : r.overall.trend == cont::Trend::decaying ? "decays" : "irregular";
       o.text = fmt::format("not settled at t = {:.6g}{} ({}; peak-to-peak {} {:.6g} at the end)", r.t_reached, tunit,
                            cont::to_string(r.overall.trend), mname, o.p2p[mi]);
+      // Back within 1 % of the start's distance from the equilibrium over the last quarter of the
+      // run: returning to it, whatever the beating of slowly decaying modes makes of the trend.
+      if (u_eq.size() == c.names.n && !r.t.empty()) {
+        const double start = (r.setup.u0 - u_eq).lpNorm<Eigen::Infinity>();
+        const double t_from = r.t.front() + 0.75 * (r.t.back() - r.t.front());
+        double tail = 0.0;
+        for (int i = 0; i < c.names.n; ++i) {
+          const auto& x = r.x[static_cast<std::size_t>(i)];
+          for (std::size_t k = x.size(); k-- > 0 && r.t[k] >= t_from;) tail = std::max(tail, std::abs(x[k] - u_eq[i]));
+        }
+        o.distance = tail;
+        if (start > 0 && tail <= 1e-2 * start) {
+          o.kind = "decays";
+          o.text = fmt::format("returning to the equilibrium: |u - u_eq| fell from {:.3g} at the start to {:.3g} over the "
+                               "last quarter of the run (t = {:.6g}{}), not yet settled",
+                               start, tail, r.t_reached, tunit);
+          return o;
+        }
+      }
+      // Where it is heading: a weakly damped mode can keep a run beating around an LCO for
+      // thousands of periods.
+      o.near = nearest_lco(c, o.p2p[mi], mi, kNearTolerance);
+      if (o.near)
+        o.text += fmt::format(" - near the {} LCO of branch {} at this {} ({:.6g}, rel. diff {}{})",
+                              o.near->lco.stable ? "stable" : "unstable", o.near->lco.branch, c.pname,
+                              o.near->lco.p2p()[mi], fmt_rel(o.near->rel),
+                              std::isfinite(r.overall.period)
+                                  ? fmt::format("; period {:.8g}{} vs {:.8g}{}", r.overall.period, tunit, o.near->lco.period, tunit)
+                                  : std::string());
       return o;
+    }
   }
   return o;
 }
@@ -640,6 +770,9 @@ json run_json(const RunOutput& r, const Context& c, const Outcome& o) {
   if (o.match)
     oj["match"] = {{"branch", o.match->branch}, {"stable", o.match->stable}, {"period", num(o.match->period)},
                    {"relative_difference", num(o.match_rel)}};
+  if (o.near)
+    oj["near"] = {{"branch", o.near->lco.branch}, {"stable", o.near->lco.stable}, {"period", num(o.near->lco.period)},
+                  {"relative_difference", num(o.near->rel)}, {"simulated_period", num(r.overall.period)}};
   j["outcome"] = oj;
   return j;
 }
@@ -802,6 +935,7 @@ json branch_json(const BranchValues& b, const Context& c) {
   j["max"] = mx;
   j["peak_to_peak"] = pp;
   if (b.source == "interpolated") {
+    j["stability_changes_in_bracket"] = b.stability_changes;
     j["interpolation"] = b.interpolation;
     j["bracket"] = {b.bracket.first, b.bracket.second};
     j["brackets_found"] = b.brackets;
@@ -1072,10 +1206,23 @@ int run_verify(const VerifyOptions& opt) {
   plan.rtol = opt.rtol;
   plan.atol = opt.atol;
   plan.settle.cycle_tolerance = std::min(1e-3, opt.tolerance / 10.0);
+  // Every state and monitor is judged, and a small one (a high in-plane mode of the HGW) can be
+  // dominated by a harmonic that crosses its mean 5 or more times per period of the LCO.
+  plan.settle.max_crossings_per_period = 12;
   plan.centre = u_eq;
+  // The fastest oscillation of the diagram: its Hopf frequencies and LCO periods.
+  for (const json& br : c.doc.at("branches")) {
+    for (const json& sp : br.at("special"))
+      if (sp.value("type", "") == "HB" && num_of(sp.value("omega", json())) > 0)
+        plan.t_fast = std::min(plan.t_fast, 2 * std::numbers::pi / num_of(sp["omega"]));
+    if (br.value("kind", "") == "periodic")
+      for (const json& pt : br.at("points"))
+        if (num_of(pt.value("period", json())) > 0) plan.t_fast = std::min(plan.t_fast, num_of(pt["period"]));
+  }
   std::vector<RunSetup> setups;
   std::optional<Leading> lead;
   double delta = kNaN;
+  int growth_periods = 0;  ///< periods added to the longest run for the growth from the perturbed equilibrium
   BranchValues reference;  // what the (single) run is compared with
   if (orbit) {
     plan.t_ref = orbit->T;
@@ -1088,6 +1235,10 @@ int run_verify(const VerifyOptions& opt) {
     reference.source = "orbit";
     const cont::Vec u_orb = orbit->U.col(0);
     if (mode == Mode::orbit) {
+      plan.expected_period = orbit->T;
+      reference.slowest = slowest_multiplier(*special);
+      plan.slowest = reference.slowest;
+      reference.p2p().head(n).cwiseAbs().maxCoeff(&plan.main_state);
       setups.push_back({"on_orbit", "history.csv", u_orb, "u(0) of the collocation orbit"});
     } else {
       setups.push_back({"inside", "history-inside.csv", u_eq + (1 - opt.epsilon) * (u_orb - u_eq),
@@ -1096,7 +1247,7 @@ int run_verify(const VerifyOptions& opt) {
                         fmt::format("u_eq + (1 + {:g})(u_orbit(0) - u_eq)", opt.epsilon)});
     }
     const double amp = reference.p2p().head(n).cwiseAbs().maxCoeff();
-    plan.bound = 1e4 * std::max(eq_scale, amp);
+    plan.bound = kEscapeFactor * std::max(eq_scale, amp);
   } else {
     lead = leading_mode(*c.model.system, u_eq, c.params);
     delta = opt.perturb * eq_scale;
@@ -1105,11 +1256,26 @@ int run_verify(const VerifyOptions& opt) {
     if (mode == Mode::branch_periodic) {
       reference = interpolated.front();
       plan.t_ref = reference.period;
-      plan.bound = 1e4 * std::max(eq_scale, reference.p2p().head(n).cwiseAbs().maxCoeff());
+      plan.expected_period = reference.period;
+      if (reference.stable) {
+        plan.slowest = reference.slowest;
+        reference.p2p().head(n).cwiseAbs().maxCoeff(&plan.main_state);
+      }
+      plan.bound = kEscapeFactor * std::max(eq_scale, reference.p2p().head(n).cwiseAbs().maxCoeff());
+      // From delta the oscillation needs ln(A/delta)/Re(lambda) to grow to the LCO's amplitude A
+      // before it can settle at all: near a Hopf point (small Re lambda) far more than 10 x --periods.
+      // Added to the default longest run (an explicit --max-periods is kept), at most 10 x that.
+      const double amp = 0.5 * reference.p2p().head(n).cwiseAbs().maxCoeff();
+      const double re = lead->lambda.real();
+      if (opt.max_periods == 0 && re > 0 && amp > delta && plan.t_ref > 0 && std::isfinite(plan.t_ref)) {
+        const double growth = std::log(amp / delta) / re / plan.t_ref;
+        growth_periods = static_cast<int>(std::min(std::ceil(growth), 10.0 * max_periods));
+        plan.max_periods = max_periods + growth_periods;
+      }
     } else {
       plan.t_ref = lead->t_ref;
       plan.extend_when_decaying = false;
-      plan.bound = 1e4 * eq_scale;
+      plan.bound = kEscapeFactor * eq_scale;
     }
   }
   if (!(plan.t_ref > 0) || !std::isfinite(plan.t_ref))
@@ -1186,7 +1352,8 @@ int run_verify(const VerifyOptions& opt) {
   doc["plot_units"] = c.doc.value("plot_units", "si");
   json inputs;
   inputs["periods"] = opt.periods;
-  inputs["max_periods"] = max_periods;
+  inputs["max_periods"] = plan.max_periods;
+  if (growth_periods > 0) inputs["growth_periods"] = growth_periods;
   inputs["epsilon"] = opt.epsilon;
   inputs["perturb"] = opt.perturb;
   inputs["tolerance"] = opt.tolerance;
@@ -1198,9 +1365,13 @@ int run_verify(const VerifyOptions& opt) {
   integ["rtol"] = opt.rtol;
   integ["atol"] = opt.atol;
   integ["t_ref"] = plan.t_ref;
+  integ["t_fast"] = num(plan.t_fast);
+  integ["max_steps_per_chunk"] = std::max<long>(
+      100'000, static_cast<long>(std::ceil(kStepsPerPeriod * plan.periods * plan.t_ref / std::min(plan.t_ref, plan.t_fast))));
   integ["dt_output"] = plan.t_ref / kSamplesPerPeriod;
   integ["escape_bound"] = num(plan.bound);
   integ["settle_cycle_tolerance"] = plan.settle.cycle_tolerance;
+  integ["settle_max_crossings_per_period"] = plan.settle.max_crossings_per_period;
   integ["settle_noise_floor"] = "100 atol + 10 rtol max|x| (per state and monitor)";
   doc["integration"] = integ;
   doc["equilibrium"] = {{"u", vec_json(u_eq)}, {"from", u_guess.size() == n ? (by_branch ? "branch point" : "label") : "orbit mean"}};
@@ -1233,6 +1404,10 @@ int run_verify(const VerifyOptions& opt) {
     const Comparison cmp = compare(r, reference, c, opt.tolerance);
     doc["branch_values"] = branch_json(reference, c);
     if (special && special->contains("multipliers_abs")) doc["branch_values"]["multipliers_abs"] = special->at("multipliers_abs");
+    if (lead) {
+      doc["equilibrium"]["rightmost_eigenvalue"] = {lead->lambda.real(), lead->lambda.imag()};
+      doc["equilibrium"]["stable"] = lead->lambda.real() < 0;
+    }
     json sim;
     sim["period"] = num(r.overall.period);
     json pp = json::object();
@@ -1244,9 +1419,55 @@ int run_verify(const VerifyOptions& opt) {
     doc["relative_difference"] = comparison_json(cmp, c);
     const bool periodic = r.overall.kind == cont::SettleKind::periodic;
     const bool agree = periodic && cmp.max_rel <= opt.tolerance;
+    // Periodic only over several of the branch's periods in some quantities: not settled on the orbit.
+    const std::vector<int> slower = periodic ? slower_quantities(r.settled, reference.period) : std::vector<int>{};
+    if (!slower.empty()) {
+      json names = json::array();
+      for (int i : slower) names.push_back(c.names.all[static_cast<std::size_t>(i)]);
+      doc["simulated"]["slower_quantities"] = names;
+    }
+    const double remaining = periodic ? remaining_distance(r.settled, plan) : 0.0;
+    if (std::isfinite(reference.slowest)) doc["branch_values"]["slowest_multiplier_abs"] = reference.slowest;
+    if (remaining > 0) doc["simulated"]["remaining_distance_estimate"] = remaining;
     if (r.failed()) {
       verdict = "incomplete";
       verdict_text = outcomes[0].text;
+    } else if (!slower.empty() && (reference.stable || mode == Mode::orbit)) {
+      std::string names;
+      for (std::size_t k = 0; k < slower.size() && k < 6; ++k)
+        names += (k ? ", " : "") + c.names.all[static_cast<std::size_t>(slower[k])];
+      if (slower.size() > 6) names += fmt::format(" and {} more", slower.size() - 6);
+      double amp_max = 0.0;
+      for (int i = 0; i < c.names.size(); ++i)
+        if (cmp.excluded[static_cast<std::size_t>(i)].empty() && std::isfinite(cmp.p2p_rel[i]))
+          amp_max = std::max(amp_max, cmp.p2p_rel[i]);
+      verdict = "not_confirmed";
+      verdict_text = fmt::format(
+          "after {:.6g}{} the motion repeats only every {:.6g}{} ({:.3g} periods of the branch's orbit) in {}: a slower "
+          "motion (a weakly damped mode) has not died out, or this is another orbit; {} repeats every {:.8g}{} "
+          "(branch {:.8g}{}) and the peak-to-peak amplitudes agree with the branch to {:.2e}; run longer (--max-periods)",
+          r.t_reached, tu, r.overall.period, tu, r.overall.period / reference.period, names, mname,
+          r.settled[static_cast<std::size_t>(mi)].period, tu, reference.period, tu, amp_max);
+    } else if (!agree && remaining > plan.settle.cycle_tolerance) {
+      const std::string& main = c.names.all[static_cast<std::size_t>(plan.main_state)];
+      verdict = "not_confirmed";
+      verdict_text = fmt::format(
+          "still approaching the branch's orbit after {:.6g}{}: the peak-to-peak amplitude of {} changes by {:.2e} per "
+          "period, and with the branch's slowest Floquet multiplier |mu| = {:.6g} that leaves a distance of about {:.1e} "
+          "to go (the amplitudes now differ from the branch's by up to {:.2e}); run longer (--max-periods){}",
+          r.t_reached, tu, main,
+          r.settled[static_cast<std::size_t>(plan.main_state)].amplitude_change /
+              std::max(1, r.settled[static_cast<std::size_t>(plan.main_state)].cycles - 1),
+          reference.slowest, remaining, cmp.max_rel,
+          mode == Mode::branch_periodic ? ", or verify a label on the branch (continuation.at) to start on its orbit" : "");
+    } else if (mode == Mode::branch_periodic && reference.stable &&
+               (outcomes[0].kind == "equilibrium" || outcomes[0].kind == "decays") && lead->lambda.real() < 0) {
+      verdict = "consistent";
+      verdict_text = fmt::format(
+          "the equilibrium is stable at {} too (rightmost eigenvalue {:.6g} {} {:.6g}i): the perturbed equilibrium "
+          "returns to it, as the diagram says, and cannot reach the stable LCO that coexists with it; to start on "
+          "the orbit, label the point (continuation.at = [{}]) and verify the label",
+          param_text(c, p), lead->lambda.real(), lead->lambda.imag() < 0 ? "-" : "+", std::abs(lead->lambda.imag()), opt.p);
     } else if (reference.stable || mode == Mode::orbit) {
       verdict = agree ? "confirmed" : periodic ? "mismatch" : "not_confirmed";
       verdict_text = agree ? fmt::format("period and every peak-to-peak amplitude agree with the branch to {:.2e} "
@@ -1260,6 +1481,14 @@ int run_verify(const VerifyOptions& opt) {
                      : periodic ? fmt::format("periodic, but {} differs from the branch by {:.2e} (tolerance {:g})", cmp.worst,
                                               cmp.max_rel, opt.tolerance)
                                 : "the motion does not settle on the branch's orbit: " + outcomes[0].text;
+    } else if (reference.stability_changes) {
+      const std::string where = fmt::format(
+          "the branch changes stability between its points at {} = {:.8g} and {:.8g} with no special point between them "
+          "(a Floquet multiplier leaves the unit circle undetected)", c.pname, reference.bracket.first, reference.bracket.second);
+      verdict = agree ? "confirmed" : "consistent";
+      verdict_text = agree ? fmt::format("{}; the simulation settles on the branch's orbit at this {} (agreement {:.2e}, "
+                                         "worst: {}): it is stable here", where, c.pname, cmp.max_rel, cmp.worst)
+                           : where + "; the simulation " + outcomes[0].text;
     } else {
       verdict = agree ? "mismatch" : "consistent";
       verdict_text = agree ? "the simulation settles on an orbit the branch reports unstable"
@@ -1317,9 +1546,18 @@ int run_verify(const VerifyOptions& opt) {
                                                              in_leaves ? "outside" : "inside",
                                                              sides[in_leaves ? 1 : 0] == "stays" ? "returns to it"
                                                                                                  : "stays near it without settling");
-        if (outcomes[0].kind == "equilibrium" && outcomes[1].kind == "periodic" && sides[1] == "outwards") {
+        const bool back = outcomes[0].kind == "equilibrium" || outcomes[0].kind == "decays";
+        if (back && outcomes[1].kind == "periodic" && sides[1] == "outwards") {
           verdict_text += fmt::format("; hysteresis: the equilibrium and a larger cycle (peak-to-peak {} {:.6g}) coexist at {} "
                                       "(subcritical)", mname, outcomes[1].p2p[mi], param_text(c, p));
+          doc["hysteresis"] = true;
+        } else if (back && sides[1] == "outwards") {
+          verdict_text += runs[1].escaped
+                              ? fmt::format("; hysteresis: the equilibrium is stable at {} but the outside start grows "
+                                            "without bound", param_text(c, p))
+                              : fmt::format("; hysteresis: the equilibrium and a larger motion (not periodic within the "
+                                            "run, peak-to-peak {} {:.6g} at its end) coexist at {}",
+                                            mname, outcomes[1].p2p[mi], param_text(c, p));
           doc["hysteresis"] = true;
         } else {
           doc["hysteresis"] = false;

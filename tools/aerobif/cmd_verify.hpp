@@ -23,11 +23,17 @@
 //    every state and monitor) and compared with a run from the perturbed equilibrium at p; an
 //    equilibrium branch is treated as an equilibrium label at the interpolated, Newton-corrected point.
 // Runs last `periods` periods (of the orbit, or of the leading eigenvalue's oscillation) and are
-// extended by as much again, up to `max_periods`, while the motion has not settled.
+// extended by as much again, up to `max_periods`, while the motion has not settled. A motion that
+// repeats only over several periods of the branch's orbit in some quantities (a weakly damped mode
+// at another frequency still beating with the LCO) has not settled either. From a perturbed
+// equilibrium towards an LCO the default longest run adds the linear growth time ln(A/δ)/Re λ (A:
+// the LCO's largest state amplitude; at most 10 x the default). A run that ends unsettled is reported
+// with the diagram's LCO it is nearest to (within 5 % in amplitude), if any.
 // Verdicts (verify.json "verdict"): confirmed (agreement within `tolerance`: period and every judged
 // amplitude; the predicted decay/growth with the rate within tolerance·|λ|; an unstable orbit left by
-// its starts), mismatch, not_confirmed (the motion leaves a stable orbit), consistent (an unstable
-// branch point the simulation leaves), inconclusive (unstable orbit: neither start settles nor
+// its starts), mismatch, not_confirmed (the motion leaves a stable orbit, or has not settled on its
+// period), consistent (an unstable branch point the simulation leaves; or a stable LCO at a p where
+// the equilibrium is stable too, which the perturbed equilibrium returns to), inconclusive (unstable orbit: neither start settles nor
 // leaves its neighbourhood, e.g. a torus past an NS point), incomplete (an integration failed).
 // Judged amplitudes: at least 1e-6 of the largest state amplitude, and, for an interpolated branch,
 // known to better than `tolerance` (|cubic − linear interpolation|); the others are reported only.
