@@ -35,6 +35,14 @@ class BranchClock {
 double amplitude(const Orbit& o) {
   return (o.U.rowwise().maxCoeff() - o.U.rowwise().minCoeff()).maxCoeff();
 }
+/// ∫ (u − ū)·(v − v̄) dt of two orbits on one mesh: negative when one is (nearly) the other reflected
+/// through its mean, i.e. the continuation has passed through zero amplitude.
+double deviation_overlap(const Orbit& a, const Orbit& b, const CollocationScheme& cs) {
+  Orbit da = a, db = b;
+  da.U.colwise() -= Vec(a.U.rowwise().mean());
+  db.U.colwise() -= Vec(b.U.rowwise().mean());
+  return inner(da, db, cs);
+}
 /// Nearest non-trivial multiplier of `f` to z.
 int nearest(const FloquetResult& f, Complex z) {
   int best = -1;
@@ -217,14 +225,31 @@ void PeriodicContinuer::handle_events(const Candidate& c0, const Candidate& c1, 
       // The crossing multiplier: at the end where it is outside the unit circle, the
       // non-trivial multiplier outside and nearest to the circle. Its class (real > 0, real < 0,
       // complex) names the point; the QZ algorithm returns real eigenvalues with Im = 0 exactly.
+      // Preferred: a multiplier outside whose nearest partner at the other end is inside (the one
+      // that crossed), since with others already outside (2 -> 3) the one nearest the circle may
+      // be one of those, of another class.
       const Candidate& outside = n1 > n0 ? c1 : c0;
-      int best = -1;
-      double closest = std::numeric_limits<double>::infinity();
+      const Candidate& inside = n1 > n0 ? c0 : c1;
+      auto partner_inside = [&](Complex w) {
+        double dk = std::numeric_limits<double>::infinity(), mag = 0.0;
+        for (int j = 0; j < inside.floquet.multipliers.size(); ++j) {
+          if (j == inside.floquet.trivial) continue;
+          const double d = std::abs(inside.floquet.multipliers[j] - w);
+          if (d < dk) dk = d, mag = std::abs(inside.floquet.multipliers[j]);
+        }
+        return mag <= 1.0 + ftol;
+      };
+      int best = -1, best_any = -1;
+      double closest = std::numeric_limits<double>::infinity(), closest_any = closest;
       for (int i = 0; i < outside.floquet.multipliers.size(); ++i) {
         if (i == outside.floquet.trivial) continue;
-        const double d = std::abs(outside.floquet.multipliers[i]) - 1.0;
-        if (d > ftol && d < closest) closest = d, best = i;
+        const Complex w = outside.floquet.multipliers[i];
+        const double d = std::abs(w) - 1.0;
+        if (!(d > ftol)) continue;
+        if (d < closest_any) closest_any = d, best_any = i;
+        if (d < closest && partner_inside(w)) closest = d, best = i;
       }
+      if (best < 0) best = best_any;
       if (best >= 0) {
         const Complex z = outside.floquet.multipliers[best];
         PointType type = PointType::NS;
@@ -316,6 +341,16 @@ bool PeriodicContinuer::advance() {
     if (!cand || prob_.dot(cand->tangent, cur_.tangent) < s_.min_tangent_cosine) {
       ds_ *= 0.5;
       continue;
+    }
+    // A branch joining two Hopf points (or returning to its own) reaches zero amplitude there, and the
+    // collocation system stays regular through it: the continuation would go on into the same
+    // cycles shifted by half a period and repeat the branch, with a false fold at the Hopf point.
+    if (branch_.points.size() > 1 && amplitude(cand->orbit) < 0.1 * max_amplitude_ &&
+        deviation_overlap(cur_.orbit, cand->orbit, prob_.scheme()) < 0) {
+      const double a0 = amplitude(cur_.orbit), a1 = amplitude(cand->orbit);
+      const double p_zero = cur_.orbit.p + (cand->orbit.p - cur_.orbit.p) * a0 / (a0 + a1);
+      stop(fmt::format("the orbit shrank onto an equilibrium (a Hopf point near p = {:.10g})", p_zero), true);
+      return false;
     }
     bool leaves = false;
     if (s_.detect && branch_.points.size() > 1) {

@@ -78,6 +78,37 @@ TEST_CASE("Bautin normal form: subcritical cycles fold (LPC) at mu = -1/4 and be
   CHECK(br.points[lpc[0]->row + 1].stable);
 }
 
+TEST_CASE("a cycle branch joining two Hopf points ends at the second one without a false fold") {
+  // r² = (mu − 1)(3 − mu), ω = 1 + mu/2: born at mu = 1, shrinks back onto the equilibrium at mu = 3.
+  // Through zero amplitude the collocation system stays regular, so the end must be recognised (the
+  // orbit's deviation from its mean flips sign) rather than continued onto the same cycles again.
+  Vec params(1);
+  params << 0.0;
+  Labeler labels;
+  PeriodicSettings ps;
+  ps.ntst = 20;
+  ps.ds = 0.05;
+  ps.ds_max = 0.1;
+  ps.max_points = 400;
+  const PeriodicBranch br = lco_from_first_hopf(wrap(testproblems::TwoHopf{}), params, Vec::Zero(3), 0.0, 4.0, ps, labels);
+  CAPTURE(br.stop_reason);
+  CHECK(br.complete);
+  CHECK(br.stop_reason.find("shrank onto an equilibrium") != std::string::npos);
+  for (const auto& sp : br.special) CHECK(sp.type != PointType::LPC);
+  double p_max = 0.0;
+  for (std::size_t i = 1; i < br.points.size(); ++i) {
+    const Orbit& o = br.points[i].orbit;
+    p_max = std::max(p_max, o.p);
+    const double g = (o.p - 1.0) * (3.0 - o.p);
+    CHECK(o.U.col(0).head(2).norm() == doctest::Approx(std::sqrt(std::max(g, 0.0))).epsilon(1e-6));
+    CHECK(o.T == doctest::Approx(2 * M_PI / (1 + 0.5 * o.p)).epsilon(1e-8));
+  }
+  CHECK(p_max > 2.9);  // it got to the second Hopf point
+  CHECK(p_max < 3.0);
+  // The branch did not start over (repeat from mu = 3 back to 1).
+  CHECK(br.points.back().orbit.p > 2.9);
+}
+
 namespace {
 PeriodicBranch follow_unit_cycle(bool torus, Labeler& labels) {
   testproblems::TransverseCycle tc;
@@ -139,6 +170,71 @@ TEST_CASE("torus point NS at p = 0.3 where a complex pair leaves the unit circle
   CHECK(ns[0]->point.orbit.p == doctest::Approx(0.3).epsilon(1e-5));
   CHECK(std::abs(ns[0]->multiplier) == doctest::Approx(1.0).epsilon(1e-5));
   CHECK(std::arg(ns[0]->multiplier) != doctest::Approx(0.0));
+}
+
+namespace {
+/// The unit cycle x, y (ω = 2, T = π) with a weakly unstable transverse focus (a, b): multipliers
+/// e^{(0.002 ± 1.3i)π}, |μ| = 1.0063, outside for every p; and z' = 3(p − 0.3)z − z³, whose real
+/// multiplier e^{3(p − 0.3)π} crosses +1 at p = 0.3 (a pitchfork of cycles, BP). The count of
+/// unstable multipliers goes 2 -> 3 and the pair already outside is nearer the circle than the
+/// crossing one after a step.
+struct CycleWithUnstablePair {
+  std::vector<std::string> names{"p"};
+  int dim() const { return 5; }
+  const std::vector<std::string>& param_names() const { return names; }
+  void rhs(CVecRef u, CVecRef p, VecRef f) const {
+    const double x = u[0], y = u[1], r2 = x * x + y * y;
+    f[0] = (1 - r2) * x - 2.0 * y;
+    f[1] = 2.0 * x + (1 - r2) * y;
+    f[2] = 0.002 * u[2] - 1.3 * u[3];
+    f[3] = 1.3 * u[2] + 0.002 * u[3];
+    f[4] = 3.0 * (p[0] - 0.3) * u[4] - u[4] * u[4] * u[4];
+  }
+};
+}  // namespace
+
+TEST_CASE("branch point of cycles at p = 0.3 found when a complex pair is already outside the circle") {
+  auto sys = wrap(CycleWithUnstablePair{});
+  Vec params(1);
+  params << 0.0;
+  PeriodicSettings ps;
+  ps.ntst = 20;
+  ps.ds = 0.05;
+  ps.ds_max = 0.05;
+  ps.p_min = 0.0;
+  ps.p_max = 0.6;
+  PeriodicProblem prob(sys, params, 0, ps.ncol);
+  PeriodicStart st;
+  st.orbit.mesh = uniform_mesh(ps.ntst);
+  st.orbit.m = ps.ncol;
+  st.orbit.U = Mat::Zero(5, ps.ntst * ps.ncol + 1);
+  for (int c = 0; c < st.orbit.nodes(); ++c) {
+    const double t = double(c) / (st.orbit.nodes() - 1);
+    st.orbit.U(0, c) = std::cos(2 * M_PI * t);
+    st.orbit.U(1, c) = std::sin(2 * M_PI * t);
+  }
+  st.orbit.T = M_PI;
+  st.orbit.p = 0.0;
+  st.tangent = st.orbit;
+  st.tangent.U.setZero();
+  st.tangent.T = 0.0;
+  st.tangent.p = 1.0;
+  st.reference = st.orbit;
+  st.from = "start";
+  Labeler labels;
+  PeriodicContinuer run(prob, ps, labels, st, 1);
+  while (run.advance()) {
+  }
+  const PeriodicBranch br = std::move(run).take_branch();
+  std::vector<const PeriodicSpecialPoint*> bp;
+  for (const auto& sp : br.special) {
+    CHECK(sp.type != PointType::NS);  // the pair never crosses
+    if (sp.type == PointType::BP) bp.push_back(&sp);
+  }
+  REQUIRE(bp.size() == 1);
+  CHECK(bp[0]->point.orbit.p == doctest::Approx(0.3).epsilon(1e-5));
+  CHECK(bp[0]->multiplier.real() == doctest::Approx(1.0).epsilon(1e-5));
+  CHECK(bp[0]->multiplier.imag() == 0.0);
 }
 
 TEST_CASE("mesh refinement: the period error falls at the collocation order") {
