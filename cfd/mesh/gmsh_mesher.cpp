@@ -1,0 +1,219 @@
+#include "cfd/mesh/gmsh_mesher.hpp"
+
+#include <fmt/core.h>
+#include <fmt/format.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <cmath>
+#include <fstream>
+#include <iterator>
+#include <numbers>
+#include <sstream>
+#include <unordered_map>
+
+namespace cfd::mesh {
+namespace {
+
+/// Size at each polyline point: the mean length of its two segments, so Gmsh's triangles start at
+/// the spacing of the ring they attach to.
+std::vector<double> local_sizes(const std::vector<Vec2>& c) {
+  const int n = static_cast<int>(c.size());
+  std::vector<double> h(n);
+  for (int i = 0; i < n; ++i) h[i] = 0.5 * ((c[(i + 1) % n] - c[i]).norm() + (c[i] - c[(i + n - 1) % n]).norm());
+  return h;
+}
+
+struct GeoWriter {
+  fmt::memory_buffer out;
+  int next_point = 1, next_curve = 1;
+  int point(const Vec2& p, double lc) {
+    fmt::format_to(std::back_inserter(out), "Point({}) = {{{:.17g}, {:.17g}, 0, {:.17g}}};\n", next_point, p.x(), p.y(), lc);
+    return next_point++;
+  }
+  int line(int a, int b) {
+    fmt::format_to(std::back_inserter(out), "Line({}) = {{{}, {}}};\n", next_curve, a, b);
+    return next_curve++;
+  }
+  int arc(int a, int c, int b) {
+    fmt::format_to(std::back_inserter(out), "Circle({}) = {{{}, {}, {}}};\n", next_curve, a, c, b);
+    return next_curve++;
+  }
+  /// Lines through points [first, last] of c (closed: back to the first); every segment keeps its
+  /// two end nodes only (Transfinite = 2), so the polyline's points are exactly the mesh nodes.
+  std::vector<int> polyline(const std::vector<Vec2>& c, int first, int last, bool closed) {
+    const auto h = local_sizes(c);
+    std::vector<int> pts, lines;
+    for (int i = first; i <= last; ++i) pts.push_back(point(c[i], h[i]));
+    for (std::size_t k = 0; k + 1 < pts.size(); ++k) lines.push_back(line(pts[k], pts[k + 1]));
+    if (closed) lines.push_back(line(pts.back(), pts.front()));
+    fmt::format_to(std::back_inserter(out), "Transfinite Curve{{{}:{}}} = 2;\n", lines.front(), lines.back());
+    return lines;
+  }
+  void loop(int id, const std::vector<int>& curves) {
+    fmt::format_to(std::back_inserter(out), "Curve Loop({}) = {{{}}};\n", id, fmt::join(curves, ", "));
+  }
+};
+
+void check_ring(const std::vector<Vec2>& c, bool half, const char* what) {
+  const int n = static_cast<int>(c.size());
+  if (n < 8 || n % 2) throw MeshError(fmt::format("cfd mesh: gmsh domain: {} has {} points (even, >= 8 needed)", what, n));
+  if (half && (c[0].y() != 0 || c[n / 2].y() != 0))
+    throw MeshError(fmt::format("cfd mesh: gmsh domain: half mode needs {} points 0 and n/2 on z = 0", what));
+}
+
+}  // namespace
+
+std::string gmsh_geo(const GmshDomain& d) {
+  check_ring(d.ring, d.half, "ring");
+  if (!d.interior.empty()) check_ring(d.interior, d.half, "interior curve");
+  const double R = d.radius;
+  const double lc_far = d.far_size > 0 ? d.far_size : 2 * std::numbers::pi * R / 48;
+  for (const Vec2& p : d.ring)
+    if ((p - d.center).norm() > 0.5 * R)
+      throw MeshError(fmt::format("cfd mesh: gmsh domain: far field radius {} chords is too small for the O-grid (ring point at ({:.3g}, {:.3g}))", R, p.x(), p.y()));
+  GeoWriter g;
+  fmt::format_to(std::back_inserter(g.out),
+                 "// aerobif layer mesh: fluid between the O-grid outer ring and the far field{}.\n"
+                 "Mesh.MshFileVersion = 2.2;\nMesh.Algorithm = 6;  // Frontal-Delaunay\n"
+                 "Mesh.MeshSizeFromCurvature = 0;\nMesh.MeshSizeExtendFromBoundary = 1;\nMesh.MeshSizeFromPoints = 1;\n"
+                 "Mesh.Optimize = 1;\nGeneral.NumThreads = 1;\nGeometry.Tolerance = 1e-12;\n",
+                 d.half ? " (upper half, mirrored by aerobif)" : "");
+  const int n = static_cast<int>(d.ring.size());
+  const int c = g.point(d.center, lc_far);
+  if (!d.half) {
+    const int e = g.point(d.center + Vec2(R, 0), lc_far), nn = g.point(d.center + Vec2(0, R), lc_far);
+    const int w = g.point(d.center + Vec2(-R, 0), lc_far), s = g.point(d.center + Vec2(0, -R), lc_far);
+    const std::vector<int> far{g.arc(e, c, nn), g.arc(nn, c, w), g.arc(w, c, s), g.arc(s, c, e)};
+    g.loop(1, far);
+    g.loop(2, g.polyline(d.ring, 0, n - 1, true));
+    fmt::format_to(std::back_inserter(g.out), "Plane Surface(1) = {{1, 2}};\n");
+  } else {
+    // Loop: ring from TE (0) over the upper surface to LE (n/2), LE to the far field along z = 0,
+    // the upper semicircle back to +x, then along z = 0 to the TE.
+    auto ring = g.polyline(d.ring, 0, n / 2, false);
+    const int w = g.point(d.center + Vec2(-R, 0), lc_far), nn = g.point(d.center + Vec2(0, R), lc_far);
+    const int e = g.point(d.center + Vec2(R, 0), lc_far);
+    const int te = 2, le = 2 + n / 2;  // point ids of the ring are 2 .. n/2 + 2 (1 is the centre)
+    ring.push_back(g.line(le, w));
+    ring.push_back(g.arc(w, c, nn));
+    ring.push_back(g.arc(nn, c, e));
+    ring.push_back(g.line(e, te));
+    g.loop(1, ring);
+    fmt::format_to(std::back_inserter(g.out), "Plane Surface(1) = {{1}};\n");
+  }
+  if (!d.interior.empty()) {
+    const int m = static_cast<int>(d.interior.size());
+    const int first_pt = g.next_point;
+    if (!d.half) {
+      g.loop(3, g.polyline(d.interior, 0, m - 1, true));
+    } else {
+      auto lines = g.polyline(d.interior, 0, m / 2, false);
+      lines.push_back(g.line(first_pt + m / 2, first_pt));  // chord line LE -> TE, divided by Gmsh
+      g.loop(3, lines);
+    }
+    fmt::format_to(std::back_inserter(g.out), "Plane Surface(2) = {{3}};\nPhysical Surface(2) = {{2}};\n");
+  }
+  fmt::format_to(std::back_inserter(g.out), "Physical Surface(1) = {{1}};\n");
+  return fmt::to_string(g.out);
+}
+
+GmshTriangles read_msh22(const std::filesystem::path& file) {
+  const std::string where = file.string();
+  std::ifstream in(file);
+  if (!in) throw MeshError(fmt::format("cfd mesh: {}: cannot open the Gmsh output", where));
+  std::string tok;
+  GmshTriangles out;
+  std::unordered_map<long, int> index;  // Gmsh node tag -> position in out.nodes
+  bool have_format = false, have_nodes = false, have_elements = false;
+  while (in >> tok) {
+    if (tok == "$MeshFormat") {
+      double version = 0;
+      int binary = 1, dsize = 0;
+      in >> version >> binary >> dsize;
+      if (version < 2.0 || version >= 3.0 || binary != 0)
+        throw MeshError(fmt::format("cfd mesh: {}: format {} {} is not ASCII .msh 2.2 (set Mesh.MshFileVersion = 2.2)", where, version, binary ? "binary" : "ASCII"));
+      have_format = true;
+    } else if (tok == "$Nodes") {
+      long count = 0;
+      in >> count;
+      out.nodes.reserve(count);
+      for (long k = 0; k < count; ++k) {
+        long tag;
+        double x, y, z;
+        if (!(in >> tag >> x >> y >> z)) throw MeshError(fmt::format("cfd mesh: {}: truncated $Nodes section", where));
+        index[tag] = static_cast<int>(out.nodes.size());
+        out.nodes.emplace_back(x, y);
+      }
+      have_nodes = true;
+    } else if (tok == "$Elements") {
+      long count = 0;
+      in >> count;
+      std::string line;
+      std::getline(in, line);
+      for (long k = 0; k < count; ++k) {
+        if (!std::getline(in, line)) throw MeshError(fmt::format("cfd mesh: {}: truncated $Elements section", where));
+        std::istringstream ls(line);
+        long tag;
+        int type, ntags;
+        ls >> tag >> type >> ntags;
+        std::vector<long> tags(ntags);
+        for (auto& t : tags) ls >> t;
+        if (type != 2) continue;
+        long a, b, cc;
+        if (!(ls >> a >> b >> cc)) throw MeshError(fmt::format("cfd mesh: {}: element {} is a bad triangle", where, tag));
+        std::array<int, 3> t{};
+        const long ids[3] = {a, b, cc};
+        for (int q = 0; q < 3; ++q) {
+          const auto it = index.find(ids[q]);
+          if (it == index.end()) throw MeshError(fmt::format("cfd mesh: {}: element {} uses unknown node {}", where, tag, ids[q]));
+          t[q] = it->second;
+        }
+        const Vec2 &p = out.nodes[t[0]], &q = out.nodes[t[1]], &r = out.nodes[t[2]];
+        if ((q - p).x() * (r - p).y() - (q - p).y() * (r - p).x() < 0) std::swap(t[1], t[2]);
+        const int physical = ntags > 0 ? static_cast<int>(tags[0]) : 0;
+        (physical == 2 ? out.interior : out.fluid).push_back(t);
+      }
+      have_elements = true;
+    }
+  }
+  if (!have_format || !have_nodes || !have_elements)
+    throw MeshError(fmt::format("cfd mesh: {}: missing $MeshFormat, $Nodes or $Elements", where));
+  return out;
+}
+
+GmshTriangles gmsh_triangulate(const GmshDomain& domain, const GmshRun& run) {
+  static std::atomic<int> counter{0};
+  const bool temporary = run.work_dir.empty();
+  const std::filesystem::path dir = temporary ? std::filesystem::temp_directory_path() /
+                                                    fmt::format("aerobif-gmsh-{}-{}", ::getpid(), counter++)
+                                              : run.work_dir;
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec) throw MeshError(fmt::format("cfd mesh: {}: cannot create the Gmsh work directory: {}", dir.string(), ec.message()));
+  const auto geo = dir / "mesh.geo", msh = dir / "mesh.msh", log = dir / "gmsh.log";
+  {
+    std::ofstream f(geo);
+    f << gmsh_geo(domain);
+    if (!f) throw MeshError(fmt::format("cfd mesh: {}: cannot write the .geo file", geo.string()));
+  }
+  std::filesystem::remove(msh, ec);
+  const std::string cmd = fmt::format("'{}' '{}' -2 -format msh22 -o '{}' > '{}' 2>&1", run.command, geo.string(), msh.string(), log.string());
+  const int status = std::system(cmd.c_str());
+  const int code = (status != -1 && WIFEXITED(status)) ? WEXITSTATUS(status) : -1;
+  if (code == 127 || code == 126)
+    throw MeshError(fmt::format("cfd mesh: gmsh command '{}' not found or not executable: install it (apt-get install gmsh, or tools/setup)", run.command));
+  if (code != 0 || !std::filesystem::exists(msh)) {
+    std::string last, line;
+    std::ifstream lf(log);
+    while (std::getline(lf, line))
+      if (line.find("rror") != std::string::npos) last = line;
+    throw MeshError(fmt::format("cfd mesh: gmsh failed on {} (exit {}){}{}", geo.string(), code, last.empty() ? "" : ": ", last));
+  }
+  GmshTriangles tri = read_msh22(msh);
+  if (temporary) std::filesystem::remove_all(dir, ec);
+  return tri;
+}
+
+}  // namespace cfd::mesh

@@ -1,0 +1,16 @@
+// XML VTK unstructured grids (.vtu, ASCII) for ParaView: the volume mesh (hexahedra and wedges,
+// node id, layer, control volume) and its boundary faces (quads and triangles, marker).
+#pragma once
+
+#include <filesystem>
+
+#include "cfd/mesh/edge_mesh.hpp"
+
+namespace cfd::mesh {
+
+/// Volume cells; point data "node_id", "layer", "dual_volume"; cell data "slab".
+void write_vtu(const std::filesystem::path& file, const EdgeMesh& mesh);
+/// Boundary faces; cell data "marker" (0 wall, 1 far_field, 2 symmetry, as in Marker).
+void write_boundary_vtu(const std::filesystem::path& file, const EdgeMesh& mesh);
+
+}  // namespace cfd::mesh

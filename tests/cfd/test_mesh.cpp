@@ -1,0 +1,265 @@
+// Layered meshes and their median duals: a quasi-2D NACA 0012 slab (CI size) and a small AR 6
+// rectangular wing with a tip cap. Meshes are built once per binary (Gmsh runs once per mesh).
+// Run: build-cfd/tests/test_cfd -ts=cfd-mesh
+#include <doctest/doctest.h>
+
+#include <fmt/core.h>
+
+#include <Eigen/Geometry>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <numbers>
+#include <sstream>
+#include <tuple>
+
+#include "cfd/mesh/vtu.hpp"
+#include "cfd/mesh/wing_mesh.hpp"
+
+using namespace cfd::mesh;
+
+namespace {
+
+/// The CI quasi-2D mesh: NACA 0012, 192 x 24 O-grid, far field 25 chords.
+const BuiltMesh& slab() {
+  static const BuiltMesh m = [] {
+    SlabSettings st;
+    st.layer.o_grid = {.n_normal = 24, .first_height = 2e-3, .growth = 1.15};
+    st.layer.far_field_radius = 25;
+    return build_slab_mesh(naca4("0012", 192), st);
+  }();
+  return m;
+}
+
+/// A rectangular wing of aspect ratio 6 (chord 1 m, semi-span 3 m), 12 + 6 layers, coarse layer.
+const BuiltMesh& wing() {
+  static const BuiltMesh m = [] {
+    WingMeshSettings st;
+    st.layer.o_grid = {.n_normal = 16, .first_height = 4e-3, .growth = 1.2};
+    st.layer.far_field_radius = 20;
+    st.n_wing_layers = 12;
+    st.n_beyond_layers = 6;
+    return build_wing_mesh(naca4("0012", 96), Planform::rectangular(1.0, 3.0), st);
+  }();
+  return m;
+}
+
+double total_volume(const EdgeMesh& m) {
+  double v = 0;
+  for (int i = 0; i < m.n_nodes(); ++i) v += m.volume(i);
+  return v;
+}
+double cells_volume(const EdgeMesh& m) {
+  double v = 0;
+  for (int c = 0; c < m.topology().n_cells(); ++c) v += cell_volume(m.topology(), m.coordinates(), c);
+  return v;
+}
+
+/// Every node has a mirror image under z -> -z (to 1e-12 m).
+bool mirror_symmetric(const EdgeMesh& m) {
+  std::map<std::tuple<long, long, long>, int> where;
+  auto key = [](const Vec3& p) { return std::make_tuple(std::lround(p.x() * 1e9), std::lround(p.y() * 1e9), std::lround(p.z() * 1e9)); };
+  const auto x = m.coordinates();
+  for (int v = 0; v < m.n_nodes(); ++v) where[key(x[v])] = v;
+  for (int v = 0; v < m.n_nodes(); ++v) {
+    const Vec3 q(x[v].x(), x[v].y(), -x[v].z());
+    const auto it = where.find(key(q));
+    if (it == where.end() || (x[it->second] - q).norm() > 1e-12) return false;
+  }
+  return true;
+}
+
+Vec3 boundary_sum(const EdgeMesh& m, Marker which, bool all = false) {
+  Vec3 s = Vec3::Zero();
+  for (std::size_t b = 0; b < m.boundary_vertices().size(); ++b)
+    if (all || m.boundary_vertices()[b].marker == which) s += m.boundary_area(static_cast<int>(b));
+  return s;
+}
+
+void check_dual(const EdgeMesh& m) {
+  double vmin = 1e300;
+  for (int v = 0; v < m.n_nodes(); ++v) vmin = std::min(vmin, m.volume(v));
+  CHECK(vmin > 0);
+  int worst_node = -1;
+  const double closure = worst_closure(m.topology(), m.dual(), &worst_node);
+  CAPTURE(worst_node);
+  CHECK(closure < 1e-12);
+  CHECK(total_volume(m) == doctest::Approx(cells_volume(m)).epsilon(1e-12));
+  // The whole boundary is closed too.
+  double scale = 0;
+  for (std::size_t b = 0; b < m.boundary_vertices().size(); ++b) scale += m.boundary_area(static_cast<int>(b)).norm();
+  CHECK(boundary_sum(m, Marker::wall, true).norm() < 1e-12 * scale);
+  // Edges sorted by first node, each node's edges contiguous.
+  const auto e = m.edges();
+  bool sorted = true;
+  for (std::size_t k = 1; k < e.size(); ++k) sorted &= e[k - 1] < e[k] && e[k].n0 < e[k].n1;
+  CHECK(sorted);
+}
+
+}  // namespace
+
+TEST_SUITE("cfd-mesh") {
+
+TEST_CASE("quasi-2D naca 0012 slab has a closed positive median dual") {
+  const BuiltMesh& b = slab();
+  const MeshStats& s = b.stats;
+  MESSAGE(fmt::format("slab: {} nodes ({} per layer), {} edges, {} hexahedra, {} prisms, {} boundary faces; "
+                      "layer {:.3f} s (O-grid + gmsh + RCM), stack {:.3f} s, dual {:.3f} s; layer bandwidth {} -> {} by RCM",
+                      s.nodes, s.layer_nodes, s.edges, s.hexahedra, s.prisms, s.boundary_faces, s.seconds_layer,
+                      s.seconds_stack, s.seconds_dual, s.layer_bandwidth_before, s.layer_bandwidth_after));
+  CHECK(s.layers == 2);
+  CHECK(s.hexahedra == 192 * 24);
+  CHECK(s.nodes == 2 * s.layer_nodes);
+  check_dual(b.mesh);
+  // Slab: volume = thickness x (far-field polygon, about 48 sides from the far-field size 2 pi R / 48,
+  // minus the section).
+  const double t = 0.05, polygon = 24 * 625 * std::sin(2 * std::numbers::pi / 48);
+  CHECK(total_volume(b.mesh) == doctest::Approx(t * (polygon - 0.685 * 0.12)).epsilon(1e-3));
+  // Symmetry planes: both slab faces, with total area vectors equal and opposite.
+  const Vec3 sym = boundary_sum(b.mesh, Marker::symmetry);
+  CHECK(sym.norm() < 1e-9);
+  Vec3 wall = boundary_sum(b.mesh, Marker::wall);
+  CHECK(wall.norm() < 1e-12);  // closed section, straight extrusion
+}
+
+TEST_CASE("symmetric section gives a mirror-symmetric mesh") {
+  CHECK(mirror_symmetric(slab().mesh));
+  CHECK(mirror_symmetric(wing().mesh));
+}
+
+TEST_CASE("rectangular wing of aspect ratio 6 has a closed dual and a real tip cap") {
+  const BuiltMesh& b = wing();
+  const MeshStats& s = b.stats;
+  MESSAGE(fmt::format("wing AR 6: {} nodes ({} flow nodes per layer, {} layers), {} edges, {} hexahedra, {} prisms, "
+                      "{} boundary faces; layer {:.3f} s, stack {:.3f} s, dual {:.3f} s; layer bandwidth {} -> {} by RCM, 3D {}",
+                      s.nodes, s.layer_nodes, s.layers, s.edges, s.hexahedra, s.prisms, s.boundary_faces, s.seconds_layer,
+                      s.seconds_stack, s.seconds_dual, s.layer_bandwidth_before, s.layer_bandwidth_after, s.bandwidth));
+  const MeshTopology& t = b.mesh.topology();
+  CHECK(s.layers == 19);
+  CHECK(t.tip_layer == 12);
+  CHECK(t.layer_y[12] == 3.0);
+  CHECK(t.layer_y.back() == doctest::Approx(23.0));
+  check_dual(b.mesh);
+  // Wall = wing surface (parallel to y) + tip cap: its outward (into the wing) area is -y times the
+  // section polygon's area; the root plane closes the wing on the symmetry side.
+  double section_area = 0;
+  for (int i = 0; i < b.layer.n_around; ++i) {
+    const Vec2& p = b.layer.points[b.layer.surface[i]];
+    const Vec2& q = b.layer.points[b.layer.surface[(i + 1) % b.layer.n_around]];
+    section_area += 0.5 * (p.x() * q.y() - p.y() * q.x());
+  }
+  const Vec3 wall = boundary_sum(b.mesh, Marker::wall);
+  CHECK(wall.y() == doctest::Approx(-section_area).epsilon(1e-10));
+  CHECK(std::abs(wall.x()) < 1e-12);
+  CHECK(std::abs(wall.z()) < 1e-12);
+  // Layers hold contiguous node ranges; past the tip they also hold the section's inside.
+  for (int k = 0; k < s.layers; ++k) {
+    const int n = t.layer_begin[k + 1] - t.layer_begin[k];
+    CHECK(n == (k < 12 ? b.layer.n_fluid : b.layer.size()));
+  }
+  // Every marker is present.
+  CHECK(boundary_sum(b.mesh, Marker::far_field).norm() > 0);
+  CHECK(boundary_sum(b.mesh, Marker::symmetry).y() < 0);
+}
+
+TEST_CASE("tapered swept twisted wing with dihedral meshes with a closed dual") {
+  WingMeshSettings st;
+  st.layer.o_grid = {.n_normal = 12, .first_height = 5e-3, .growth = 1.25};
+  st.layer.far_field_radius = 20;
+  st.n_wing_layers = 6;
+  st.n_beyond_layers = 3;
+  const Planform p({{.y = 0, .chord = 1.0, .twist_deg = 2, .sweep_deg = 20, .dihedral_deg = 3},
+                    {.y = 1.5, .chord = 0.7, .twist_deg = 0, .sweep_deg = 25, .dihedral_deg = 5},
+                    {.y = 3.0, .chord = 0.4, .twist_deg = -3, .sweep_deg = 30, .dihedral_deg = 5}});
+  const BuiltMesh b = build_wing_mesh(naca4("2412", 64), p, st);
+  check_dual(b.mesh);
+  CHECK_FALSE(mirror_symmetric(b.mesh));
+  // The tip section sits where the planform puts it: quarter chord swept back by the integral of tan(sweep).
+  const SectionFrame f = p.frame(3.0);
+  CHECK(f.chord == 0.4);
+  CHECK(f.ref.x() > 0.25 + 3.0 * std::tan(20 * std::numbers::pi / 180));
+}
+
+TEST_CASE("metrics recomputed after a rigid motion are the rotated metrics") {
+  const BuiltMesh& b = wing();
+  EdgeMesh moved(b.mesh.shared_topology(), std::vector<Vec3>(b.mesh.coordinates().begin(), b.mesh.coordinates().end()));
+  const Eigen::Matrix3d Q = (Eigen::AngleAxisd(0.3, Vec3(1, 2, 3).normalized())).toRotationMatrix();
+  const Vec3 shift(1.5, -2.0, 0.7);
+  for (Vec3& p : moved.coordinates()) p = Q * p + shift;
+  moved.update_metrics();
+  double dv = 0, da = 0, db = 0, amax = 0;
+  for (int v = 0; v < moved.n_nodes(); ++v) dv = std::max(dv, std::abs(moved.volume(v) - b.mesh.volume(v)) / b.mesh.volume(v));
+  for (std::size_t e = 0; e < moved.edges().size(); ++e) {
+    const Vec3& a0 = b.mesh.edge_area(static_cast<int>(e));
+    amax = std::max(amax, a0.norm());
+    da = std::max(da, (moved.edge_area(static_cast<int>(e)) - Q * a0).norm() / a0.norm());
+  }
+  for (std::size_t k = 0; k < moved.boundary_vertices().size(); ++k) {
+    const Vec3& a0 = b.mesh.boundary_area(static_cast<int>(k));
+    db = std::max(db, (moved.boundary_area(static_cast<int>(k)) - Q * a0).norm() / a0.norm());
+  }
+  MESSAGE(fmt::format("rigid motion: worst relative change of volume {:.2e}, edge area {:.2e}, boundary area {:.2e}", dv, da, db));
+  CHECK(dv < 1e-9);  // coordinates up to 20 m, smallest cells ~1e-6 m^3: relative round-off of the translation
+  CHECK(da < 1e-9);
+  CHECK(db < 1e-9);
+  CHECK(worst_closure(moved.topology(), moved.dual()) < 1e-12);
+  CHECK(&moved.topology() == &b.mesh.topology());  // the connectivity is shared, not rebuilt
+}
+
+TEST_CASE("reverse cuthill-mckee reduces the layer bandwidth") {
+  for (const BuiltMesh* b : {&slab(), &wing()}) {
+    CHECK(b->stats.layer_bandwidth_after < b->stats.layer_bandwidth_before);
+    // Spanwise edges are one layer apart: the 3D bandwidth is the largest layer plus nothing more.
+    int in_layer = 0;
+    for (const Edge& e : b->mesh.edges())
+      if (b->mesh.topology().node_layer[e.n0] == b->mesh.topology().node_layer[e.n1]) in_layer = std::max(in_layer, e.n1 - e.n0);
+    MESSAGE(fmt::format("in-layer bandwidth {} (flow region {}), 3D {}", in_layer, b->stats.layer_bandwidth_after, b->stats.bandwidth));
+    CHECK(in_layer < b->stats.layer_bandwidth_before / 4);  // past the tip the section's inside widens it a little
+  }
+}
+
+TEST_CASE("an inverted cell is reported by cell and slab") {
+  const BuiltMesh& b = slab();
+  EdgeMesh m(b.mesh.shared_topology(), std::vector<Vec3>(b.mesh.coordinates().begin(), b.mesh.coordinates().end()));
+  m.coordinates()[b.mesh.topology().layer_begin[1] + 7].y() = -0.5;  // a node of the top layer pushed below the bottom one
+  try {
+    m.update_metrics();
+    FAIL("no error");
+  } catch (const MeshError& e) {
+    const std::string msg = e.what();
+    CHECK(msg.find("inverted cell") != std::string::npos);
+    CHECK(msg.find("slab 0") != std::string::npos);
+    CHECK(msg.find('\n') == std::string::npos);
+  }
+}
+
+TEST_CASE("missing gmsh gives a one-line error") {
+  SlabSettings st;
+  st.layer.gmsh.command = "/nonexistent/bin/gmsh";
+  try {
+    build_slab_mesh(naca4("0012", 64), st);
+    FAIL("no error");
+  } catch (const MeshError& e) {
+    const std::string msg = e.what();
+    CHECK(msg.find("gmsh command '/nonexistent/bin/gmsh' not found") != std::string::npos);
+    CHECK(msg.find('\n') == std::string::npos);
+  }
+}
+
+TEST_CASE("vtu files of the volume and the boundary are written") {
+  const auto dir = std::filesystem::temp_directory_path() / "aerobif-test-vtu";
+  std::filesystem::create_directories(dir);
+  write_vtu(dir / "slab.vtu", slab().mesh);
+  write_boundary_vtu(dir / "slab_boundary.vtu", slab().mesh);
+  std::ifstream f(dir / "slab.vtu");
+  std::stringstream ss;
+  ss << f.rdbuf();
+  const std::string text = ss.str();
+  CHECK(text.find(fmt::format("NumberOfCells=\"{}\"", slab().mesh.topology().n_cells())) != std::string::npos);
+  CHECK(text.find("</VTKFile>") != std::string::npos);
+  CHECK(std::filesystem::file_size(dir / "slab_boundary.vtu") > 1000);
+  std::filesystem::remove_all(dir);
+}
+
+}  // TEST_SUITE

@@ -1,0 +1,128 @@
+// Sections and the O-grid: shape facts that hold to sampling accuracy.
+// Run: build-cfd/tests/test_cfd -ts=cfd-section
+#include <doctest/doctest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+#include "cfd/mesh/o_grid.hpp"
+#include "cfd/mesh/section.hpp"
+
+using namespace cfd::mesh;
+
+namespace {
+/// Largest thickness over the upper points and its x.
+std::pair<double, double> max_thickness(const Section& s) {
+  double t = 0, x = 0;
+  for (int i = 1; i < s.size() / 2; ++i)
+    if (s.thickness_at(i) > t) {
+      t = s.thickness_at(i);
+      x = s.points[i].x();
+    }
+  return {t, x};
+}
+double signed_area(const Section& s) {
+  double a = 0;
+  for (int i = 0; i < s.size(); ++i) {
+    const Vec2& p = s.points[i];
+    const Vec2& q = s.points[(i + 1) % s.size()];
+    a += 0.5 * (p.x() * q.y() - p.y() * q.x());
+  }
+  return a;
+}
+}  // namespace
+
+TEST_SUITE("cfd-section") {
+
+TEST_CASE("naca 0012 closes at the trailing edge with 12 percent thickness at 30 percent chord") {
+  const Section s = naca4("0012", 200);
+  REQUIRE(s.size() == 200);
+  CHECK(s.symmetric);
+  CHECK(s.points[0].x() == 1.0);
+  CHECK(s.points[0].y() == 0.0);   // closed trailing edge: one point, no base
+  CHECK(s.points[100].x() == 0.0);  // leading edge at n/2
+  const auto [t, x] = max_thickness(s);
+  CHECK(t == doctest::Approx(0.12).epsilon(1e-3 / 0.12));
+  CHECK(std::abs(x - 0.30) < 0.02);
+  CHECK(signed_area(s) > 0);  // counter-clockwise
+  // Area of NACA 00xx is 0.685 t c^2.
+  CHECK(signed_area(s) == doctest::Approx(0.685 * 0.12).epsilon(5e-3));
+  for (int i = 1; i < 100; ++i) CHECK(s.points[200 - i].y() == -s.points[i].y());
+}
+
+TEST_CASE("naca 2412 is cambered and not symmetric") {
+  const Section s = naca4("2412", 128);
+  CHECK_FALSE(s.symmetric);
+  CHECK(signed_area(s) > 0);
+  double zc = 0;  // mean line height at about 40 percent chord
+  for (int i = 1; i < 64; ++i)
+    if (std::abs(s.points[i].x() - 0.4) < 0.03) zc = 0.5 * (s.points[i].y() + s.points[128 - i].y());
+  CHECK(zc == doctest::Approx(0.02).epsilon(0.1));
+  CHECK_THROWS_AS(naca4("12", 128), MeshError);
+  CHECK_THROWS_AS(naca4("0012", 15), MeshError);
+}
+
+TEST_CASE("parabolic arc is 4 percent thick at mid-chord with parabolic thickness") {
+  const Section s = parabolic_arc(0.04, 160);
+  CHECK(s.symmetric);
+  const auto [t, x] = max_thickness(s);
+  CHECK(t == doctest::Approx(0.04).epsilon(1e-3));
+  CHECK(x == doctest::Approx(0.5).epsilon(0.02));
+  for (int i = 1; i < 80; ++i) {
+    const double xi = s.points[i].x();
+    CHECK(s.thickness_at(i) == doctest::Approx(4 * 0.04 * xi * (1 - xi)).epsilon(1e-12));
+  }
+  // Area of a biconvex section: 2/3 of t c.
+  CHECK(signed_area(s) == doctest::Approx(2.0 / 3.0 * 0.04).epsilon(2e-3));
+}
+
+TEST_CASE("selig coordinate file of naca 0012 reproduces the analytic section") {
+  const auto file = std::filesystem::temp_directory_path() / "aerobif-test-naca0012.dat";
+  {
+    std::ofstream f(file);
+    f << "NACA 0012 (open trailing edge 0.00252)\n";
+    const auto xs = cosine_stations(60);
+    auto yt = [](double x) { return 0.6 * (0.2969 * std::sqrt(x) - 0.1260 * x - 0.3516 * x * x + 0.2843 * x * x * x - 0.1015 * x * x * x * x); };
+    for (int k = 60; k >= 0; --k) f << xs[k] << " " << yt(xs[k]) << "\n";
+    for (int k = 1; k <= 60; ++k) f << xs[k] << " " << -yt(xs[k]) << "\n";
+  }
+  const Section s = selig_file(file, 160);
+  CHECK(s.name == "NACA 0012 (open trailing edge 0.00252)");
+  CHECK(s.points[0].y() == doctest::Approx(0.0));
+  CHECK(s.points[80].norm() < 1e-12);
+  // Every resampled point lies on the closed-TE polynomial within the shear (half the base, 0.13 % chord).
+  double worst = 0;
+  for (int i = 1; i < 160; ++i) {
+    const double x = s.points[i].x();
+    const double yt = 0.6 * (0.2969 * std::sqrt(x) - 0.1260 * x - 0.3516 * x * x + 0.2843 * x * x * x - 0.1036 * x * x * x * x);
+    worst = std::max(worst, std::abs(std::abs(s.points[i].y()) - yt));
+  }
+  CHECK(worst < 1.5e-3);
+  CHECK(max_thickness(s).first == doctest::Approx(0.12).epsilon(1e-2));
+  std::filesystem::remove(file);
+  CHECK_THROWS_WITH_AS(selig_file("/nonexistent/foil.dat", 160), doctest::Contains("cannot open"), MeshError);
+}
+
+TEST_CASE("o-grid cells have positive area and the wall cells are normal to the surface") {
+  for (const Section& s : {naca4("0012", 160), naca4("4415", 160), parabolic_arc(0.04, 160)}) {
+    CAPTURE(s.name);
+    const OGrid g = build_o_grid(s, {.n_normal = 24, .first_height = 2e-3, .growth = 1.15});
+    double min_area = 1e9;
+    for (int j = 0; j < g.n_normal; ++j)
+      for (int i = 0; i < g.n_around; ++i) min_area = std::min(min_area, g.cell_area(i, j));
+    CHECK(min_area > 0);
+    // First ring: the wall-normal lines leave the surface at 90 deg (within 2 deg) away from the edges.
+    double worst = 0;
+    for (int i = 10; i < g.n_around - 10; ++i) {
+      if (std::abs(i - g.n_around / 2) < 10) continue;
+      const Vec2 t = (g.at(i + 1, 0) - g.at(i - 1, 0)).normalized();
+      const Vec2 d = (g.at(i, 1) - g.at(i, 0)).normalized();
+      worst = std::max(worst, std::abs(t.dot(d)));
+    }
+    CHECK(worst < std::sin(2.0 * M_PI / 180));
+    CHECK((g.at(5, 1) - g.at(5, 0)).norm() == doctest::Approx(2e-3).epsilon(1e-6));
+  }
+}
+
+}  // TEST_SUITE
