@@ -1,3 +1,6 @@
 # cfd: the direct-simulation verifier (mesh, then flux/solver/motion). Depends on Eigen and fmt only:
 # never on continuation/ or models/ (tests/check_deps.sh).
 add_subdirectory(mesh)
+add_executable(cfd_mesh_example examples/mesh_wing.cpp)
+target_link_libraries(cfd_mesh_example PRIVATE cfd_mesh)
+set_target_properties(cfd_mesh_example PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/examples)

@@ -110,7 +110,21 @@ std::string gmsh_geo(const GmshDomain& d) {
       g.loop(3, g.polyline(d.interior, 0, m - 1, true));
     } else {
       auto lines = g.polyline(d.interior, 0, m / 2, false);
-      lines.push_back(g.line(first_pt + m / 2, first_pt));  // chord line LE -> TE, divided by Gmsh
+      // Chord line LE -> TE, divided by Gmsh. Through points at quarter chords sized like the
+      // surface above them: sized from its ends alone it would be as fine as the clustered edges.
+      const auto h = local_sizes(d.interior);
+      int prev = first_pt + m / 2;
+      const Vec2 le = d.interior[m / 2], te = d.interior[0];
+      for (double f : {0.25, 0.5, 0.75}) {
+        const Vec2 p = le + f * (te - le);
+        int near = 1;
+        for (int i = 1; i < m / 2; ++i)
+          if (std::abs(d.interior[i].x() - p.x()) < std::abs(d.interior[near].x() - p.x())) near = i;
+        const int q = g.point(p, h[near]);
+        lines.push_back(g.line(prev, q));
+        prev = q;
+      }
+      lines.push_back(g.line(prev, first_pt));
       g.loop(3, lines);
     }
     fmt::format_to(std::back_inserter(g.out), "Plane Surface(2) = {{3}};\nPhysical Surface(2) = {{2}};\n");

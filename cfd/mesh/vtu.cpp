@@ -91,4 +91,36 @@ void write_boundary_vtu(const std::filesystem::path& file, const EdgeMesh& mesh)
   out.print("</DataArray></CellData>\n</Piece></UnstructuredGrid></VTKFile>\n");
 }
 
+void write_layer_vtu(const std::filesystem::path& file, const Layer& L) {
+  std::vector<Vec3> x;
+  for (const Vec2& p : L.points) x.emplace_back(p.x(), p.y(), 0.0);
+  std::vector<std::vector<int>> conn;
+  std::vector<int> types, region;
+  for (const auto& q : L.quads) {
+    conn.emplace_back(q.begin(), q.end());
+    types.push_back(vtk_quad);
+    region.push_back(0);
+  }
+  for (const auto& t : L.triangles) {
+    conn.emplace_back(t.begin(), t.end());
+    types.push_back(vtk_triangle);
+    region.push_back(1);
+  }
+  for (const auto& t : L.interior_triangles) {
+    conn.emplace_back(t.begin(), t.end());
+    types.push_back(vtk_triangle);
+    region.push_back(2);
+  }
+  auto out = open(file);
+  out.print("<?xml version=\"1.0\"?>\n<VTKFile type=\"UnstructuredGrid\" version=\"1.0\" byte_order=\"LittleEndian\" header_type=\"UInt64\">\n"
+            "<UnstructuredGrid><Piece NumberOfPoints=\"{}\" NumberOfCells=\"{}\">\n", x.size(), conn.size());
+  points(out, x);
+  cells(out, conn, types);
+  out.print("<PointData><DataArray type=\"Int32\" Name=\"kind\" format=\"ascii\">\n");
+  for (NodeKind k : L.kind) out.print("{}\n", static_cast<int>(k));
+  out.print("</DataArray></PointData>\n<CellData><DataArray type=\"Int32\" Name=\"region\" format=\"ascii\">\n");
+  for (int r : region) out.print("{}\n", r);
+  out.print("</DataArray></CellData>\n</Piece></UnstructuredGrid></VTKFile>\n");
+}
+
 }  // namespace cfd::mesh

@@ -263,3 +263,39 @@ TEST_CASE("vtu files of the volume and the boundary are written") {
 }
 
 }  // TEST_SUITE
+
+TEST_SUITE("cfd-mesh") {
+
+TEST_CASE("gmsh work directory keeps the geo file and gmsh raises no warning") {
+  const auto dir = std::filesystem::temp_directory_path() / "aerobif-test-gmsh-work";
+  std::filesystem::remove_all(dir);
+  SlabSettings st;
+  st.layer.o_grid = {.n_normal = 8, .first_height = 1e-2, .growth = 1.2};
+  st.layer.gmsh.work_dir = dir;
+  const BuiltMesh b = build_slab_mesh(naca4("2412", 64), st);  // cambered: the full domain, not the mirrored half
+  CHECK_FALSE(b.layer.symmetric);
+  std::ifstream geo(dir / "mesh.geo"), log(dir / "gmsh.log");
+  std::stringstream g, l;
+  g << geo.rdbuf();
+  l << log.rdbuf();
+  CHECK(g.str().find("Mesh.MshFileVersion = 2.2;") != std::string::npos);
+  CHECK(l.str().find("Warning") == std::string::npos);
+  CHECK(l.str().find("Error") == std::string::npos);
+  CHECK(std::filesystem::exists(dir / "mesh.msh"));
+  std::filesystem::remove_all(dir);
+}
+
+TEST_CASE("goland wing geometry with its 4 percent parabolic arc meshes") {
+  // 6 ft chord, 20 ft semi-span, in metres.
+  WingMeshSettings st;
+  st.layer.o_grid = {.n_normal = 12, .first_height = 4e-3, .growth = 1.25};
+  st.layer.far_field_radius = 20;
+  st.n_wing_layers = 8;
+  st.n_beyond_layers = 4;
+  const BuiltMesh b = build_wing_mesh(parabolic_arc(0.04, 80), Planform::rectangular(1.8288, 6.096), st);
+  check_dual(b.mesh);
+  CHECK(mirror_symmetric(b.mesh));
+  CHECK(b.mesh.topology().layer_y[b.mesh.topology().tip_layer] == 6.096);
+}
+
+}  // TEST_SUITE
