@@ -7,6 +7,22 @@
 
 namespace cfd::mesh {
 
+std::vector<Vec3> place_layers(const Layer& L, const MeshTopology& t, std::span<const SectionFrame> frames,
+                               const SectionFrame& reference) {
+  const int n_layers = static_cast<int>(t.layer_begin.size()) - 1;
+  if (static_cast<int>(frames.size()) != n_layers)
+    throw MeshError(fmt::format("cfd mesh: place layers: {} frames for {} layers", frames.size(), n_layers));
+  std::vector<Vec3> x(t.n_nodes);
+  for (int k = 0; k < n_layers; ++k)
+    for (int v = t.layer_begin[k]; v < t.layer_begin[k + 1]; ++v) {
+      const int l = v - t.layer_begin[k];
+      const double w = L.blend[l];
+      const Vec2 p = w * frames[k].place(L.points[l]) + (1 - w) * reference.place(L.points[l]);
+      x[v] = Vec3(p.x(), frames[k].y, p.y());
+    }
+  return x;
+}
+
 LayeredMesh stack_layers(const Layer& L, std::span<const SectionFrame> frames, const SectionFrame& reference,
                          int tip_layer, Marker end_marker) {
   const int n_layers = static_cast<int>(frames.size());
@@ -22,20 +38,16 @@ LayeredMesh stack_layers(const Layer& L, std::span<const SectionFrame> frames, c
   for (int k = 0; k < n_layers; ++k) t->layer_begin[k + 1] = t->layer_begin[k] + (has_inside(k) ? L.size() : L.n_fluid);
   t->n_nodes = t->layer_begin[n_layers];
   t->tip_layer = tip_layer;
-  std::vector<Vec3> x(t->n_nodes);
   t->node_layer.resize(t->n_nodes);
   t->node_local.resize(t->n_nodes);
   for (int k = 0; k < n_layers; ++k) {
     t->layer_y.push_back(frames[k].y);
-    for (int l = 0; l < t->layer_begin[k + 1] - t->layer_begin[k]; ++l) {
-      const int v = t->layer_begin[k] + l;
-      const double w = L.blend[l];
-      const Vec2 p = w * frames[k].place(L.points[l]) + (1 - w) * reference.place(L.points[l]);
-      x[v] = Vec3(p.x(), frames[k].y, p.y());
+    for (int v = t->layer_begin[k]; v < t->layer_begin[k + 1]; ++v) {
       t->node_layer[v] = k;
-      t->node_local[v] = l;
+      t->node_local[v] = v - t->layer_begin[k];
     }
   }
+  std::vector<Vec3> x = place_layers(L, *t, frames, reference);
   // Cells: the layer's counter-clockwise polygons in (x, z) have their right-hand normal along -y,
   // so the base (at layer s) is taken in reverse order to point into the cell, toward layer s + 1.
   for (int s = 0; s + 1 < n_layers; ++s) {

@@ -26,4 +26,9 @@ struct LayeredMesh {
 LayeredMesh stack_layers(const Layer& layer, std::span<const SectionFrame> frames, const SectionFrame& reference,
                          int tip_layer, Marker end_marker);
 
+/// Coordinates of every node for new layer frames (same count as the topology's layers): how a
+/// rigidly moving or twisting wing re-places its layers without touching the connectivity.
+std::vector<Vec3> place_layers(const Layer& layer, const MeshTopology& topology, std::span<const SectionFrame> frames,
+                               const SectionFrame& reference);
+
 }  // namespace cfd::mesh

@@ -75,11 +75,12 @@ DualMetrics median_dual(const MeshTopology& t, std::span<const Vec3> x) {
     if (!(vol6 > 0))
       throw MeshError(fmt::format("cfd mesh: inverted cell: {} has volume {:.3g}", describe_cell(t, c), vol6 / 6.0));
     // Dual-face area of each cell edge a -> b: half the cross product of the quad's diagonals.
+    std::size_t ke = t.cell_edge_index(c);
     for (const CellEdge& e : cell_edges(type)) {
       const int a = nodes[e.a], b = nodes[e.b];
       const Vec3 mid = 0.5 * (x[a] + x[b]);
       const Vec3 s = 0.5 * (C - mid).cross(fc[e.face_ab] - fc[e.face_ba]);
-      const int ge = t.find_edge(a, b);
+      const int ge = t.cell_edge[ke++];
       m.edge_area[ge] += a < b ? s : Vec3(-s);
     }
   }

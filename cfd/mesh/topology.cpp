@@ -60,6 +60,12 @@ void MeshTopology::build_edges_and_vertices() {
   edge_begin.assign(n_nodes + 1, 0);
   for (const Edge& e : edges) ++edge_begin[e.n0 + 1];
   for (int v = 0; v < n_nodes; ++v) edge_begin[v + 1] += edge_begin[v];
+  cell_edge.assign(hexahedra.size() * 12 + prisms.size() * 9, -1);
+  for (int c = 0; c < n_cells(); ++c) {
+    const auto nodes = cell_nodes(c);
+    std::size_t k = cell_edge_index(c);
+    for (const CellEdge& e : cell_edges(cell_type(c))) cell_edge[k++] = find_edge(nodes[e.a], nodes[e.b]);
+  }
 
   boundary_vertices.clear();
   for (const BoundaryFace& f : boundary_faces)

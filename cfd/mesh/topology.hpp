@@ -45,6 +45,7 @@ struct MeshTopology {
   std::vector<int> cell_2d;                   ///< the layer cell it was extruded from (quad index, or triangle index)
   std::vector<Edge> edges;                    ///< sorted by (n0, n1)
   std::vector<int> edge_begin;                ///< edges of first node v: [edge_begin[v], edge_begin[v + 1])
+  std::vector<int> cell_edge;                 ///< global edge of each local edge (cell_edges order) of each cell, see cell_edge_index
   std::vector<BoundaryFace> boundary_faces;
   std::vector<BoundaryVertex> boundary_vertices;  ///< sorted by (node, marker)
   std::vector<std::array<int, 4>> face_vertex;    ///< boundary vertex of each node of boundary face f
@@ -60,9 +61,14 @@ struct MeshTopology {
   std::span<const int> cell_nodes(int c) const {
     return c < int(hexahedra.size()) ? std::span<const int>(hexahedra[c]) : std::span<const int>(prisms[c - hexahedra.size()]);
   }
+  /// Position in cell_edge of local edge 0 of cell c (12 per hexahedron, 9 per prism).
+  std::size_t cell_edge_index(int c) const {
+    const std::size_t nh = hexahedra.size();
+    return c < int(nh) ? std::size_t(c) * 12 : nh * 12 + std::size_t(c - nh) * 9;
+  }
   /// Index of edge {a, b} (either order); -1 if not an edge.
   int find_edge(int a, int b) const;
-  /// Fills edges, edge_begin from the cells and boundary_vertices, face_vertex from the boundary faces.
+  /// Fills edges, edge_begin, cell_edge from the cells and boundary_vertices, face_vertex from the boundary faces.
   void build_edges_and_vertices();
   /// max |n1 - n0| over the edges.
   int bandwidth() const;

@@ -34,7 +34,7 @@ BuiltMesh finish(Layer layer, std::span<const SectionFrame> frames, const Sectio
               .seconds_layer = seconds_layer,
               .seconds_stack = seconds_stack,
               .seconds_dual = seconds_dual};
-  return BuiltMesh{std::move(layer), std::move(mesh), s};
+  return BuiltMesh{std::move(layer), std::vector<SectionFrame>(frames.begin(), frames.end()), reference, std::move(mesh), s};
 }
 
 }  // namespace

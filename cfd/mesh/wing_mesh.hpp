@@ -41,7 +41,9 @@ struct MeshStats {
 };
 
 struct BuiltMesh {
-  Layer layer;     ///< the template, kept for re-placing layers when the wing deforms
+  Layer layer;     ///< the template, kept for re-placing layers when the wing deforms (place_layers)
+  std::vector<SectionFrame> frames;  ///< placement of each layer
+  SectionFrame reference;            ///< placement of the far field (blend weight 0)
   EdgeMesh mesh;
   MeshStats stats;
 };

@@ -14,6 +14,7 @@
 #include <sstream>
 #include <tuple>
 
+#include "cfd/mesh/layered_mesh.hpp"
 #include "cfd/mesh/vtu.hpp"
 #include "cfd/mesh/wing_mesh.hpp"
 
@@ -121,6 +122,14 @@ TEST_CASE("quasi-2D naca 0012 slab has a closed positive median dual") {
   CHECK(sym.norm() < 1e-9);
   Vec3 wall = boundary_sum(b.mesh, Marker::wall);
   CHECK(wall.norm() < 1e-12);  // closed section, straight extrusion
+  // Boundary faces: both slab faces of every layer cell, one wall quad per section segment, and
+  // one far-field quad per far-field segment.
+  int n_wall = 0, n_far = 0, n_sym = 0;
+  for (const BoundaryFace& f : b.mesh.topology().boundary_faces)
+    (f.marker == Marker::wall ? n_wall : f.marker == Marker::far_field ? n_far : n_sym)++;
+  CHECK(n_sym == 2 * (s.hexahedra + s.prisms));
+  CHECK(n_wall == 192);
+  CHECK(n_far >= 48);
 }
 
 TEST_CASE("symmetric section gives a mirror-symmetric mesh") {
@@ -175,6 +184,14 @@ TEST_CASE("tapered swept twisted wing with dihedral meshes with a closed dual") 
   const BuiltMesh b = build_wing_mesh(naca4("2412", 64), p, st);
   check_dual(b.mesh);
   CHECK_FALSE(mirror_symmetric(b.mesh));
+  // The far field is the same cylinder in every layer (radius 20 root chords about the root's
+  // mid-chord line), whatever the taper, sweep, twist and dihedral.
+  double worst = 0;
+  const auto x = b.mesh.coordinates();
+  for (int v = 0; v < b.mesh.n_nodes(); ++v)
+    if (b.layer.kind[b.mesh.topology().node_local[v]] == NodeKind::far_field)
+      worst = std::max(worst, std::abs(std::hypot(x[v].x() - 0.5, x[v].z()) - 20.0));
+  CHECK(worst < 1e-5);
   // The tip section sits where the planform puts it: quarter chord swept back by the integral of tan(sweep).
   const SectionFrame f = p.frame(3.0);
   CHECK(f.chord == 0.4);
@@ -205,6 +222,18 @@ TEST_CASE("metrics recomputed after a rigid motion are the rotated metrics") {
   CHECK(db < 1e-9);
   CHECK(worst_closure(moved.topology(), moved.dual()) < 1e-12);
   CHECK(&moved.topology() == &b.mesh.topology());  // the connectivity is shared, not rebuilt
+}
+
+TEST_CASE("layers re-placed with new twist keep the connectivity and a valid dual") {
+  const BuiltMesh& b = wing();
+  auto frames = b.frames;
+  for (auto& f : frames) f.twist = 5.0 * std::numbers::pi / 180 * std::min(f.y, 3.0) / 3.0;  // 0 at the root, 5 deg at the tip
+  EdgeMesh twisted(b.mesh.shared_topology(), place_layers(b.layer, b.mesh.topology(), frames, b.reference));
+  check_dual(twisted);
+  // Each layer is rotated in its plane near the wing and blended to the fixed far field: the
+  // layer areas, and so the volume, change only a little.
+  CHECK(total_volume(twisted) == doctest::Approx(total_volume(b.mesh)).epsilon(1e-3));
+  CHECK(&twisted.topology() == &b.mesh.topology());
 }
 
 TEST_CASE("reverse cuthill-mckee reduces the layer bandwidth") {
