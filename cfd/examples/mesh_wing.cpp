@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <string_view>
 
+#include "cfd/mesh/quality.hpp"
 #include "cfd/mesh/vtu.hpp"
 #include "cfd/mesh/wing_mesh.hpp"
 
@@ -22,6 +23,17 @@ void report(const char* name, const BuiltMesh& b) {
              name, s.nodes, s.layer_nodes, s.layers, s.edges, s.hexahedra, s.prisms, s.boundary_faces,
              s.seconds_layer + s.seconds_stack + s.seconds_dual, s.seconds_layer, s.seconds_stack, s.seconds_dual,
              s.layer_bandwidth_before, s.layer_bandwidth_after, s.bandwidth);
+  const MeshQuality q = mesh_quality(b.mesh);
+  fmt::print("  control volumes {:.3g} .. {:.3g} m^3, neighbour ratio <= {:.3g}; edge / dual-face angle mean {:.2f} deg, max {:.1f} deg\n",
+             q.min_volume, q.max_volume, q.max_volume_ratio, q.mean_angle_deg, q.max_angle_deg);
+  const MeshTopology& t = b.mesh.topology();
+  auto where = [&](int v) {
+    const Vec3& p = b.mesh.coordinates()[v];
+    return fmt::format("node {} (layer {}, kind {}, at {:.4g} {:.4g} {:.4g})", v, t.node_layer[v],
+                       static_cast<int>(b.layer.kind[t.node_local[v]]), p.x(), p.y(), p.z());
+  };
+  fmt::print("  worst ratio between {} and {}\n  worst angle between {} and {}\n", where(t.edges[q.worst_ratio_edge].n0),
+             where(t.edges[q.worst_ratio_edge].n1), where(t.edges[q.worst_edge].n0), where(t.edges[q.worst_edge].n1));
 }
 }  // namespace
 
