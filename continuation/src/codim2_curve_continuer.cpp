@@ -128,6 +128,11 @@ class Follower {
       }
       CurvePointData d1 = P_.evaluate(z1);
       if (!handle_step(z1, *t1, d1)) return false;
+      if (retry_shorter_) {
+        retry_shorter_ = false;
+        ds_ *= 0.5;
+        continue;
+      }
       if (*it <= 3) ds_ = std::min(ds_ * 1.5, s_.ds_max);
       else if (*it >= 7) ds_ = std::max(ds_ * 0.5, s_.ds_min);
       return true;
@@ -159,6 +164,12 @@ class Follower {
             return excess(a, b);
           },
           h, excess(a0, b0), excess(a1, b1), 1e-12 * scale_of(z1), s_.max_locate_iterations);
+      // Where the curve turns sharply the points on planes across a long chord may not exist, and
+      // the bound is then not found: a shorter step reaches it (the curve used to end short of it).
+      if (!r.converged && h > 4.0 * s_.ds_min) {
+        retry_shorter_ = true;
+        return true;
+      }
       s_bound = r.s;
       Vec z = z_ + r.s * dir;
       const Vec zp = z;
@@ -214,18 +225,45 @@ class Follower {
       d_last = d;
       return d.tests[i].value;
     };
+    const double tol = s_.locate_tolerance * scale_of(z_);
     if ((f0 > 0) == (f1 > 0) && f0 != 0.0 && f1 != 0.0) {
-      // A count changed but its proxy did not change sign (two eigenvalues traded places):
-      // report the step's midpoint as a guess.
-      e.s = 0.5 * h;
-      at(e.s);
-      e.z = z_last;
-      e.data = d_last.tests.empty() ? P_.evaluate(z_last) : d_last;
-      e.bracket = {arclength_, arclength_ + h};
-      e.note = "count changed without a sign change of its test function: midpoint guess";
+      // A count changed but its proxy did not change sign: the eigenvalue nearest the axis is not
+      // the one that crossed (a second pair, closer to the axis, was there first). The count itself
+      // changes exactly at the crossing: bisect on it.
+      const int c0 = data_.tests[i].count;
+      double lo = 0.0, hi = h;
+      Vec z_hi;
+      CurvePointData d_hi;
+      int iterations = 0;
+      bool ok = true;
+      while (hi - lo > tol && iterations++ < 4 * s_.max_locate_iterations) {
+        const double mid = 0.5 * (lo + hi);
+        if (!at(mid)) {
+          ok = false;
+          break;
+        }
+        if (d_last.tests[i].count == c0) {
+          lo = mid;
+        } else {
+          hi = mid;
+          z_hi = z_last;
+          d_hi = d_last;
+        }
+      }
+      e.s = hi;
+      if (z_hi.size() == 0) {
+        at(hi);
+        z_hi = z_last;
+        d_hi = d_last;
+      }
+      e.z = z_hi;
+      e.data = d_hi.tests.empty() ? P_.evaluate(z_hi) : d_hi;
+      e.bracket = {arclength_ + lo, arclength_ + hi};
+      e.converged = ok && hi - lo <= tol;
+      e.note = e.converged ? "located by bisection on the eigenvalue count (its nearest-to-axis proxy did not change sign)"
+                           : "count changed without a sign change of its test function: bisection on the count did not converge";
       return e;
     }
-    const double tol = s_.locate_tolerance * scale_of(z_);
     const IllinoisResult r = illinois(at, h, f0, f1, tol, s_.max_locate_iterations);
     e.s = r.s;
     at(r.s);
@@ -290,6 +328,7 @@ class Follower {
   Vec z_, t_, z_start_, t_start_;
   CurvePointData data_;
   double ds_ = 0.0;
+  bool retry_shorter_ = false;  ///< set by handle_step: redo this step at half the length
   double arclength_ = 0.0;
 };
 

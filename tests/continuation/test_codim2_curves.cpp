@@ -193,3 +193,43 @@ TEST_CASE("double Hopf and zero-Hopf points on the Hopf curve a = b^2") {
   CHECK(h.points.front().data.n_unstable_other == 0);
   CHECK(h.points.back().data.n_unstable_other == 3);
 }
+
+namespace {
+/// Three pairs: the critical one (Re = a, ω = 1: the Hopf curve is a = 0), one lying close to the
+/// axis that never crosses (Re = −0.01, ω = 2) and one crossing at b = 1 (Re = b − 1, ω = 3): a
+/// double Hopf point at (a, b) = (0, 1). On a long step over b = 1 the eigenvalue nearest the
+/// axis is the quiet pair at both ends, so only the count tells the crossing.
+struct HiddenDoubleHopf {
+  std::vector<std::string> names{"a", "b"};
+  int dim() const { return 6; }
+  const std::vector<std::string>& param_names() const { return names; }
+  void rhs(CVecRef u, CVecRef p, VecRef f) const {
+    const double a = p[0], b = p[1];
+    const double r1 = u[0] * u[0] + u[1] * u[1];
+    f[0] = a * u[0] - u[1] - u[0] * r1;
+    f[1] = u[0] + a * u[1] - u[1] * r1;
+    f[2] = -0.01 * u[2] - 2.0 * u[3];
+    f[3] = 2.0 * u[2] - 0.01 * u[3];
+    f[4] = (b - 1.0) * u[4] - 3.0 * u[5] + u[0] * u[0];
+    f[5] = 3.0 * u[4] + (b - 1.0) * u[5];
+  }
+};
+}  // namespace
+
+TEST_CASE("double Hopf point located by its eigenvalue count when a quieter pair lies nearer the axis") {
+  auto sys = wrap(HiddenDoubleHopf{});
+  const Vec params{{-0.5, 0.0}};
+  const auto run = one_parameter(sys, params, 0, Vec::Zero(6), -0.5, 0.5);
+  Labeler labels;
+  CurveSettings cs = box(-1, 1, -0.1, 2.0);
+  cs.ds = 0.1;
+  cs.ds_max = 0.4;  // steps over b = 1 from well below (Re −0.2 or less) to well above
+  const Curve h = hopf_curve(sys, params, 0, 1, first_special(run, PointType::HB), cs, labels);
+  const auto hh = of_type(h, PointType::HH);
+  REQUIRE(hh.size() == 1);
+  CAPTURE(hh[0]->note);
+  CHECK(hh[0]->located == Located::converged);
+  check_near(hh[0]->point.pb, 1.0);
+  check_near(hh[0]->point.pa, 0.0);
+  CHECK(h.points.back().data.n_unstable_other == 2);
+}
