@@ -218,13 +218,15 @@ GmshTriangles gmsh_triangulate(const GmshDomain& domain, const GmshRun& run) {
   const int code = (status != -1 && WIFEXITED(status)) ? WEXITSTATUS(status) : -1;
   if (code == 127 || code == 126)
     throw MeshError(fmt::format("cfd mesh: gmsh command '{}' not found or not executable: install it (apt-get install gmsh, or tools/setup)", run.command));
-  if (code != 0 || !std::filesystem::exists(msh)) {
-    std::string last, line;
+  // Gmsh can exit 0 after a meshing error (and leave a partial mesh): its log decides too.
+  std::string error_line, line;
+  {
     std::ifstream lf(log);
     while (std::getline(lf, line))
-      if (line.find("rror") != std::string::npos) last = line;
-    throw MeshError(fmt::format("cfd mesh: gmsh failed on {} (exit {}){}{}", geo.string(), code, last.empty() ? "" : ": ", last));
+      if (error_line.empty() && line.find("Error") != std::string::npos) error_line = line;
   }
+  if (code != 0 || !std::filesystem::exists(msh) || !error_line.empty())
+    throw MeshError(fmt::format("cfd mesh: gmsh failed on {} (exit {}){}{}", geo.string(), code, error_line.empty() ? "" : ": ", error_line));
   GmshTriangles tri = read_msh22(msh);
   if (temporary) std::filesystem::remove_all(dir, ec);
   return tri;

@@ -328,3 +328,44 @@ TEST_CASE("goland wing geometry with its 4 percent parabolic arc meshes") {
 }
 
 }  // TEST_SUITE
+
+TEST_SUITE("cfd-mesh") {
+
+TEST_CASE("bad settings are one-line errors naming the setting") {
+  auto message = [](auto&& f) {
+    try {
+      f();
+    } catch (const MeshError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  SlabSettings st;
+  st.layer.far_field_radius = 0.5;  // inside the O-grid
+  const std::string far = message([&] { build_slab_mesh(naca4("0012", 64), st); });
+  CHECK(far.find("far field radius 0.5") != std::string::npos);
+  CHECK(far.find('\n') == std::string::npos);
+  CHECK(message([] { Planform({{.y = 0, .chord = 1}}); }).find("at least 2 stations") != std::string::npos);
+  CHECK(message([] { Planform({{.y = 0, .chord = 1}, {.y = 1, .chord = -1}}); }).find("station 1 has chord -1") != std::string::npos);
+  CHECK(message([] { Planform({{.y = 0.5, .chord = 1}, {.y = 1, .chord = 1}}); }).find("root must be at y = 0") != std::string::npos);
+  CHECK(message([] { build_o_grid(naca4("0012", 64), {.n_normal = 10, .first_height = 1e-3, .growth = 0.9}); }).find("growth = 0.9") != std::string::npos);
+  SlabSettings thin;
+  thin.thickness = 0;
+  CHECK(message([&] { build_slab_mesh(naca4("0012", 64), thin); }).find("thickness 0") != std::string::npos);
+}
+
+TEST_CASE("span layers cluster toward the tip and reach the end plane") {
+  const SpanLayers s = span_layers(3.0, 12, 0.5, 6, 23.0);
+  REQUIRE(s.y.size() == 19);
+  CHECK(s.tip_layer == 12);
+  CHECK(s.y[12] == 3.0);
+  CHECK(s.y.back() == 23.0);
+  CHECK(s.y[12] - s.y[11] < s.y[1] - s.y[0]);  // finer at the tip
+  for (std::size_t k = 1; k < s.y.size(); ++k) CHECK(s.y[k] > s.y[k - 1]);
+  // Past the tip the spacing grows geometrically from the last wing spacing.
+  const double g = (s.y[14] - s.y[13]) / (s.y[13] - s.y[12]);
+  CHECK(g > 1);
+  CHECK((s.y[15] - s.y[14]) / (s.y[14] - s.y[13]) == doctest::Approx(g).epsilon(1e-9));
+}
+
+}  // TEST_SUITE
