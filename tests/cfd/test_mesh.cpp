@@ -15,6 +15,7 @@
 #include <tuple>
 
 #include "cfd/mesh/layered_mesh.hpp"
+#include "cfd/mesh/quality.hpp"
 #include "cfd/mesh/vtu.hpp"
 #include "cfd/mesh/wing_mesh.hpp"
 
@@ -96,6 +97,14 @@ void check_dual(const EdgeMesh& m) {
   bool sorted = true;
   for (std::size_t k = 1; k < e.size(); ++k) sorted &= e[k - 1] < e[k] && e[k].n0 < e[k].n1;
   CHECK(sorted);
+  // Edges join nodes of one layer or of adjacent layers (what a rank owning a range of layers needs).
+  const auto& layer = m.topology().node_layer;
+  bool adjacent = true;
+  for (const Edge& ed : e) adjacent &= layer[ed.n1] - layer[ed.n0] <= 1 && layer[ed.n1] >= layer[ed.n0];
+  CHECK(adjacent);
+  // Every dual face leans less than 90 deg from its edge: the directed area points from n0 to n1.
+  const MeshQuality q = mesh_quality(m);
+  CHECK(q.max_angle_deg < 85);
 }
 
 }  // namespace
