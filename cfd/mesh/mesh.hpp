@@ -4,6 +4,7 @@
 
 #include "cfd/mesh/edge_mesh.hpp"
 #include "cfd/mesh/layered_mesh.hpp"
+#include "cfd/mesh/partition.hpp"
 #include "cfd/mesh/quality.hpp"
 #include "cfd/mesh/section.hpp"
 #include "cfd/mesh/vtu.hpp"

@@ -15,6 +15,7 @@
 #include <tuple>
 
 #include "cfd/mesh/layered_mesh.hpp"
+#include "cfd/mesh/partition.hpp"
 #include "cfd/mesh/quality.hpp"
 #include "cfd/mesh/vtu.hpp"
 #include "cfd/mesh/wing_mesh.hpp"
@@ -375,6 +376,30 @@ TEST_CASE("span layers cluster toward the tip and reach the end plane") {
   const double g = (s.y[14] - s.y[13]) / (s.y[13] - s.y[12]);
   CHECK(g > 1);
   CHECK((s.y[15] - s.y[14]) / (s.y[14] - s.y[13]) == doctest::Approx(g).epsilon(1e-9));
+}
+
+}  // TEST_SUITE
+
+TEST_SUITE("cfd-mesh") {
+
+TEST_CASE("layers split into contiguous rank ranges of nearly equal size") {
+  const MeshTopology& t = wing().mesh.topology();
+  for (int n = 1; n <= 4; ++n) {
+    CAPTURE(n);
+    const std::vector<int> first = partition_layers(t, n);
+    REQUIRE(first.size() == std::size_t(n + 1));
+    CHECK(first.front() == 0);
+    CHECK(first.back() == 19);
+    int largest = 0;
+    for (int r = 0; r < n; ++r) {
+      CHECK(first[r + 1] > first[r]);
+      largest = std::max(largest, t.layer_begin[first[r + 1]] - t.layer_begin[first[r]]);
+    }
+    // Whole layers: no rank exceeds the even share by more than one (largest) layer.
+    const int max_layer = t.layer_begin[19] - t.layer_begin[18];
+    CHECK(largest <= t.n_nodes / n + max_layer);
+  }
+  CHECK_THROWS_AS(partition_layers(t, 20), MeshError);
 }
 
 }  // TEST_SUITE
