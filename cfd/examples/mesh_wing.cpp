@@ -19,10 +19,10 @@ void report(const char* name, const BuiltMesh& b) {
   const MeshStats& s = b.stats;
   fmt::print("{}: {} nodes ({} flow nodes per layer, {} layers), {} edges, {} hexahedra, {} prisms, {} boundary faces\n"
              "  build {:.3f} s = layer {:.3f} s (O-grid, gmsh, RCM) + stack {:.3f} s + dual {:.3f} s\n"
-             "  layer bandwidth {} -> {} (reverse Cuthill-McKee); 3D bandwidth {} (spanwise edges, one layer apart)\n",
+             "  layer bandwidth {} -> {} (reverse Cuthill-McKee), mean edge span {:.1f} -> {:.1f}; 3D bandwidth {} (spanwise edges, one layer apart)\n",
              name, s.nodes, s.layer_nodes, s.layers, s.edges, s.hexahedra, s.prisms, s.boundary_faces,
              s.seconds_layer + s.seconds_stack + s.seconds_dual, s.seconds_layer, s.seconds_stack, s.seconds_dual,
-             s.layer_bandwidth_before, s.layer_bandwidth_after, s.bandwidth);
+             s.layer_bandwidth_before, s.layer_bandwidth_after, s.layer_mean_span_before, s.layer_mean_span_after, s.bandwidth);
   const MeshQuality q = mesh_quality(b.mesh);
   fmt::print("  control volumes {:.3g} .. {:.3g} m^3, neighbour ratio <= {:.3g}; edge / dual-face angle mean {:.2f} deg, max {:.1f} deg\n",
              q.min_volume, q.max_volume, q.max_volume_ratio, q.mean_angle_deg, q.max_angle_deg);

@@ -164,6 +164,16 @@ Layer build_layer(const Section& section, const LayerSettings& st) {
   for (int k = 0; k < L.n_fluid; ++k) perm[order_f[L.n_fluid - 1 - k]] = k;
   L.bandwidth_before = bandwidth(gf);
   L.bandwidth_after = bandwidth(gf, std::vector<int>(perm.begin(), perm.begin() + L.n_fluid));
+  {
+    double before = 0, after = 0;
+    for (int v = 0; v < L.n_fluid; ++v)
+      for (int k = gf.offset[v]; k < gf.offset[v + 1]; ++k) {
+        before += std::abs(v - gf.adj[k]);
+        after += std::abs(perm[v] - perm[gf.adj[k]]);
+      }
+    L.mean_span_before = before / gf.adj.size();
+    L.mean_span_after = after / gf.adj.size();
+  }
   if (L.size() > L.n_fluid) {
     for (const auto& t : L.interior_triangles)
       for (int k = 0; k < 3; ++k) ae.push_back({t[k], t[(k + 1) % 3]});

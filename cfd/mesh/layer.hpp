@@ -45,6 +45,7 @@ struct Layer {
   double far_field_radius = 0;
   bool symmetric = false;                  ///< mirror-symmetric under z -> -z (node by node)
   int bandwidth_before = 0, bandwidth_after = 0;  ///< of the flow-region graph, before and after RCM
+  double mean_span_before = 0, mean_span_after = 0;  ///< mean |i - j| over its edges, before and after
   int size() const { return static_cast<int>(points.size()); }
 };
 

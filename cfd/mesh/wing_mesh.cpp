@@ -30,6 +30,8 @@ BuiltMesh finish(Layer layer, std::span<const SectionFrame> frames, const Sectio
               .layer_nodes = layer.n_fluid,
               .layer_bandwidth_before = layer.bandwidth_before,
               .layer_bandwidth_after = layer.bandwidth_after,
+              .layer_mean_span_before = layer.mean_span_before,
+              .layer_mean_span_after = layer.mean_span_after,
               .bandwidth = t.bandwidth(),
               .seconds_layer = seconds_layer,
               .seconds_stack = seconds_stack,

@@ -34,6 +34,7 @@ struct MeshStats {
   int layer_nodes = 0;               ///< flow nodes per layer (inside nodes excluded)
   int layer_bandwidth_before = 0;    ///< layer graph bandwidth, natural numbering (O-grid, then Gmsh's)
   int layer_bandwidth_after = 0;     ///< after reverse Cuthill–McKee
+  double layer_mean_span_before = 0, layer_mean_span_after = 0;  ///< mean |i - j| over the layer's edges
   int bandwidth = 0;                 ///< max |n1 - n0| over the 3D edges (spanwise edges: one layer apart)
   double seconds_layer = 0;          ///< O-grid + Gmsh + renumbering
   double seconds_stack = 0;          ///< 3D cells, faces, edges
