@@ -43,6 +43,24 @@ double deviation_overlap(const Orbit& a, const Orbit& b, const CollocationScheme
   db.U.colwise() -= Vec(b.U.rowwise().mean());
   return inner(da, db, cs);
 }
+/// d(t) = u(t) − u(t + ½) at K equal times: zero on an orbit that is a shorter one traced twice,
+/// which is where a period-doubled branch meets its PD point.
+Mat half_shift(const Orbit& o, const CollocationScheme& cs) {
+  constexpr int K = 256;
+  Mat d(o.n(), K);
+  for (int k = 0; k < K; ++k) {
+    const double t = double(k) / K;
+    d.col(k) = evaluate(o, cs, t) - evaluate(o, cs, t + 0.5);
+  }
+  return d;
+}
+/// Where a branch passes through zero amplitude between amplitudes h0 (at p0) and −h1 (at p1): near
+/// a Hopf or PD point p − p* ∝ amplitude², so p* follows from the parabola through both points.
+double zero_amplitude_parameter(double p0, double h0, double p1, double h1) {
+  const double d = h0 * h0 - h1 * h1;
+  if (std::abs(d) < 1e-3 * (h0 * h0 + h1 * h1)) return p0 + (p1 - p0) * h0 / (h0 + h1);
+  return p0 + (p1 - p0) / d * h0 * h0;
+}
 /// Nearest non-trivial multiplier of `f` to z.
 int nearest(const FloquetResult& f, Complex z) {
   int best = -1;
@@ -94,6 +112,8 @@ PeriodicContinuer::PeriodicContinuer(const PeriodicProblem& prob, const Periodic
   cur_.tangent = std::move(start.tangent);
   reference_ = std::move(start.reference);
   period_limit_ = s_.period_limit_factor * cur_.orbit.T;
+  half_shift_ = half_shift(cur_.orbit, prob_.scheme());
+  max_half_shift_ = half_shift_.cwiseAbs().maxCoeff();
   // Multipliers of the starting orbit (at a Hopf point: e^{λT} of the equilibrium).
   Orbit unused;
   prob_.tangent_and_floquet(cur_.orbit, reference_, cur_.tangent, unused, cur_.floquet, nullptr,
@@ -348,8 +368,20 @@ bool PeriodicContinuer::advance() {
     if (branch_.points.size() > 1 && amplitude(cand->orbit) < 0.1 * max_amplitude_ &&
         deviation_overlap(cur_.orbit, cand->orbit, prob_.scheme()) < 0) {
       const double a0 = amplitude(cur_.orbit), a1 = amplitude(cand->orbit);
-      const double p_zero = cur_.orbit.p + (cand->orbit.p - cur_.orbit.p) * a0 / (a0 + a1);
+      const double p_zero = zero_amplitude_parameter(cur_.orbit.p, a0, cand->orbit.p, a1);
       stop(fmt::format("the orbit shrank onto an equilibrium (a Hopf point near p = {:.10g})", p_zero), true);
+      return false;
+    }
+    // The same for a period-doubled branch that comes back to a PD point: past it the doubled orbit
+    // goes on shifted by half its period, round the same loop again.
+    const Mat d_cand = half_shift(cand->orbit, prob_.scheme());
+    const double h_cand = d_cand.cwiseAbs().maxCoeff();
+    if (branch_.points.size() > 1 && h_cand < 0.1 * max_half_shift_ &&
+        (d_cand.array() * half_shift_.array()).sum() < 0) {
+      const double h0 = half_shift_.cwiseAbs().maxCoeff();
+      const double p_zero = zero_amplitude_parameter(cur_.orbit.p, h0, cand->orbit.p, h_cand);
+      stop(fmt::format("the orbit became a shorter one traced twice (a period-doubling point near p = {:.10g})", p_zero),
+           true);
       return false;
     }
     bool leaves = false;
@@ -373,6 +405,8 @@ bool PeriodicContinuer::advance() {
     reference_ = cur_.orbit;
     branch_.points.push_back(make_point(cur_));
     max_amplitude_ = std::max(max_amplitude_, amplitude(cur_.orbit));
+    half_shift_ = d_cand;
+    max_half_shift_ = std::max(max_half_shift_, h_cand);
     ++steps_;
     if (s_.adapt_every > 0 && steps_ % s_.adapt_every == 0) {
       const auto t2 = std::chrono::steady_clock::now();

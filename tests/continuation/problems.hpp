@@ -160,6 +160,9 @@ struct Bautin {
 /// (NS) point at p = 0.3.
 struct TransverseCycle {
   bool torus = false;
+  /// l1 = 2.5(p − 0.3)(0.7 − p) instead of p − 0.3: the multiplier crosses −1 again at p = 0.7,
+  /// and the doubled orbit (radius √l1) joins the two PD points.
+  bool loop = false;
   double omega = 2.0, alpha = 1.3;
   std::vector<std::string> names{"p"};
   int dim() const { return 4; }
@@ -168,7 +171,7 @@ struct TransverseCycle {
     const double x = u[0], y = u[1], a = u[2], b = u[3], r2 = x * x + y * y, r = std::sqrt(r2);
     f[0] = (1 - r2) * x - omega * y;
     f[1] = omega * x + (1 - r2) * y;
-    const double l1 = p[0] - 0.3, l2 = -1.0;
+    const double l1 = loop ? 2.5 * (p[0] - 0.3) * (0.7 - p[0]) : p[0] - 0.3, l2 = -1.0;
     if (torus) {
       f[2] = l1 * a - alpha * b;
       f[3] = alpha * a + l1 * b;

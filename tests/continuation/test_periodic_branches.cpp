@@ -110,9 +110,10 @@ TEST_CASE("a cycle branch joining two Hopf points ends at the second one without
 }
 
 namespace {
-PeriodicBranch follow_unit_cycle(bool torus, Labeler& labels) {
+PeriodicBranch follow_unit_cycle(bool torus, Labeler& labels, bool loop = false) {
   testproblems::TransverseCycle tc;
   tc.torus = torus;
+  tc.loop = loop;
   auto sys = wrap(tc);
   Vec params(1);
   params << 0.0;
@@ -314,4 +315,45 @@ TEST_CASE("branch switching at PD onto the doubled orbit of transverse radius sq
     CHECK(r == doctest::Approx(std::sqrt(o.p - 0.3)).epsilon(1e-6));
     CHECK(d.points[i].stable);  // the doubled orbit of a supercritical PD is stable
   }
+}
+
+TEST_CASE("a period-doubled branch joining two PD points ends at the second one") {
+  // l1 = 2.5(p − 0.3)(0.7 − p): PD at p = 0.3 and 0.7, doubled orbit of transverse radius √l1
+  // between them. At 0.7 it is the unit cycle traced twice again; past it the same doubled orbits
+  // would follow shifted by half a period.
+  Labeler labels;
+  const PeriodicBranch br = follow_unit_cycle(false, labels, true);
+  std::vector<const PeriodicSpecialPoint*> pd;
+  for (const auto& sp : br.special)
+    if (sp.type == PointType::PD) pd.push_back(&sp);
+  REQUIRE(pd.size() == 1);  // the base branch runs to p = 0.6 only
+  testproblems::TransverseCycle tc;
+  tc.loop = true;
+  Vec params(1);
+  params << 0.0;
+  PeriodicProblem prob(wrap(tc), params, 0, 4);
+  PeriodicSettings ps;
+  ps.ntst = 60;
+  ps.ds = 0.02;
+  ps.ds_max = 0.05;
+  ps.p_min = 0.0;
+  ps.p_max = 1.0;
+  ps.max_points = 300;
+  PeriodicContinuer run(prob, ps, labels, start_from_period_doubling(prob, pd[0]->point.orbit, pd[0]->label), 2);
+  while (run.advance()) {
+  }
+  const PeriodicBranch& d = run.branch();
+  CAPTURE(d.stop_reason);
+  CHECK(d.complete);
+  CHECK(d.stop_reason.find("period-doubling point near p = 0.7") != std::string::npos);
+  double p_max = 0.0;
+  for (std::size_t i = 1; i < d.points.size(); ++i) {
+    const Orbit& o = d.points[i].orbit;
+    p_max = std::max(p_max, o.p);
+    const double r = std::hypot(o.U(2, 0), o.U(3, 0));
+    CHECK(r == doctest::Approx(std::sqrt(std::max(0.0, 2.5 * (o.p - 0.3) * (0.7 - o.p)))).epsilon(1e-6));
+  }
+  CHECK(p_max > 0.65);
+  CHECK(p_max < 0.7);
+  CHECK(d.points.back().orbit.p > 0.65);  // it did not go round again
 }

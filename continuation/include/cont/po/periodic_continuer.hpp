@@ -87,6 +87,8 @@ class PeriodicContinuer {
   int steps_ = 0;
   int first_step_tries_ = 0;
   double max_amplitude_ = 0.0;  ///< largest orbit amplitude seen on the branch
+  Mat half_shift_;               ///< u(t) − u(t + ½) of the current orbit (see half_shift)
+  double max_half_shift_ = 0.0;  ///< its largest max-norm seen on the branch
   bool finished_ = false;
 };
 
