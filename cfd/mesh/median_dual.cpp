@@ -3,6 +3,7 @@
 #include <fmt/core.h>
 
 #include <Eigen/Geometry>
+#include <array>
 
 namespace cfd::mesh {
 namespace {
@@ -20,15 +21,17 @@ std::string describe_cell(const MeshTopology& t, int c) {
 
 double cell_volume(const MeshTopology& t, std::span<const Vec3> x, int c) {
   const auto nodes = t.cell_nodes(c);
+  std::array<Vec3, 8> xl;
+  for (std::size_t k = 0; k < nodes.size(); ++k) xl[k] = x[nodes[k]] - x[nodes[0]];
   Vec3 C = Vec3::Zero();
-  for (int v : nodes) C += x[v];
+  for (std::size_t k = 0; k < nodes.size(); ++k) C += xl[k];
   C /= double(nodes.size());
   double v6 = 0;
   for (const auto& f : cell_faces(t.cell_type(c))) {
     Vec3 cf = Vec3::Zero();
-    for (int k : f) cf += x[nodes[k]];
+    for (int k : f) cf += xl[k];
     cf /= double(f.size());
-    for (std::size_t k = 0; k < f.size(); ++k) v6 += tet6(C, cf, x[nodes[f[k]]], x[nodes[f[(k + 1) % f.size()]]]);
+    for (std::size_t k = 0; k < f.size(); ++k) v6 += tet6(C, cf, xl[f[k]], xl[f[(k + 1) % f.size()]]);
   }
   return v6 / 6.0;
 }
@@ -42,16 +45,21 @@ DualMetrics median_dual(const MeshTopology& t, std::span<const Vec3> x) {
   m.boundary_area.assign(t.boundary_vertices.size(), Vec3::Zero());
   std::array<Vec3, 6> fc;  // face centroids
   std::array<double, 8> sub;
+  std::array<Vec3, 8> xl;  // cell nodes, relative to its first node
   for (int c = 0; c < t.n_cells(); ++c) {
     const CellType type = t.cell_type(c);
     const auto nodes = t.cell_nodes(c);
     const auto faces = cell_faces(type);
+    // Coordinates relative to the cell's first node: the round-off of the metrics then scales with
+    // the cell size, not with the distance from the origin (thin wall cells 20 chords out).
+    const Vec3 origin = x[nodes[0]];
+    for (std::size_t k = 0; k < nodes.size(); ++k) xl[k] = x[nodes[k]] - origin;
     Vec3 C = Vec3::Zero();
-    for (int v : nodes) C += x[v];
+    for (std::size_t k = 0; k < nodes.size(); ++k) C += xl[k];
     C /= double(nodes.size());
     for (std::size_t f = 0; f < faces.size(); ++f) {
       fc[f] = Vec3::Zero();
-      for (int k : faces[f]) fc[f] += x[nodes[k]];
+      for (int k : faces[f]) fc[f] += xl[k];
       fc[f] /= double(faces[f].size());
     }
     // Node sub-volumes: with the cell centroid as apex, the dual faces (which contain it) add
@@ -62,8 +70,8 @@ DualMetrics median_dual(const MeshTopology& t, std::span<const Vec3> x) {
       const auto& fv = faces[f];
       const std::size_t nf = fv.size();
       for (std::size_t k = 0; k < nf; ++k) {
-        const Vec3& xa = x[nodes[fv[k]]];
-        const Vec3 mn = 0.5 * (xa + x[nodes[fv[(k + 1) % nf]]]), mp = 0.5 * (xa + x[nodes[fv[(k + nf - 1) % nf]]]);
+        const Vec3& xa = xl[fv[k]];
+        const Vec3 mn = 0.5 * (xa + xl[fv[(k + 1) % nf]]), mp = 0.5 * (xa + xl[fv[(k + nf - 1) % nf]]);
         sub[fv[k]] += tet6(C, xa, mn, fc[f]) + tet6(C, xa, fc[f], mp);
       }
     }
@@ -78,7 +86,7 @@ DualMetrics median_dual(const MeshTopology& t, std::span<const Vec3> x) {
     std::size_t ke = t.cell_edge_index(c);
     for (const CellEdge& e : cell_edges(type)) {
       const int a = nodes[e.a], b = nodes[e.b];
-      const Vec3 mid = 0.5 * (x[a] + x[b]);
+      const Vec3 mid = 0.5 * (xl[e.a] + xl[e.b]);
       const Vec3 s = 0.5 * (C - mid).cross(fc[e.face_ab] - fc[e.face_ba]);
       const int ge = t.cell_edge[ke++];
       m.edge_area[ge] += a < b ? s : Vec3(-s);
@@ -87,12 +95,14 @@ DualMetrics median_dual(const MeshTopology& t, std::span<const Vec3> x) {
   for (std::size_t f = 0; f < t.boundary_faces.size(); ++f) {
     const BoundaryFace& bf = t.boundary_faces[f];
     const int nf = bf.vertex_count();
+    std::array<Vec3, 4> fl;
+    for (int k = 0; k < nf; ++k) fl[k] = x[bf.nodes[k]] - x[bf.nodes[0]];
     Vec3 cf = Vec3::Zero();
-    for (int k = 0; k < nf; ++k) cf += x[bf.nodes[k]];
+    for (int k = 0; k < nf; ++k) cf += fl[k];
     cf /= double(nf);
     for (int k = 0; k < nf; ++k) {
-      const Vec3& xa = x[bf.nodes[k]];
-      const Vec3 mn = 0.5 * (xa + x[bf.nodes[(k + 1) % nf]]), mp = 0.5 * (xa + x[bf.nodes[(k + nf - 1) % nf]]);
+      const Vec3& xa = fl[k];
+      const Vec3 mn = 0.5 * (xa + fl[(k + 1) % nf]), mp = 0.5 * (xa + fl[(k + nf - 1) % nf]);
       m.boundary_area[t.face_vertex[f][k]] += 0.5 * (cf - xa).cross(mp - mn);
     }
   }

@@ -37,8 +37,10 @@ OGrid build_o_grid(const Section& section, const OGridSettings& st) {
       normal[i] = (np / std::max(tp.squaredNorm(), 1e-300) + nm / std::max(tm.squaredNorm(), 1e-300)).normalized();
     }
     const double frac = marched / total;  // 0 at the wall, toward 1 at the outer ring
-    // Direction away from the chord spine x in [0.25, 0.75]: round outer rings.
-    const double beta = 0.5 * frac * frac;
+    // Direction away from the chord spine x in [0.25, 0.75]: round outer rings. The normals of a
+    // convex set never cross, so a grid reaching a chord or more out (where concave surfaces would
+    // fold the local normals) marches along them alone from one chord on.
+    const double beta = std::max(0.5 * frac * frac, std::min(1.0, marched));
     for (int i = 0; i < n; ++i) {
       const Vec2& p = ring[i];
       const Vec2 foot(std::clamp(p.x(), 0.25, 0.75), 0.0);
