@@ -178,7 +178,10 @@ Section selig_file(const std::filesystem::path& file, int n_around) {
   }
   upper[0] = lower[0] = Vec2(0, 0);
   upper[m] = lower[m] = Vec2(1, 0);
-  Section sec = assemble(name.empty() ? where : name, upper, lower, false);
+  // A file of a symmetric section gives a symmetric section (and mesh) when both surfaces agree to 1e-9.
+  double asym = 0;
+  for (int k = 0; k <= m; ++k) asym = std::max({asym, std::abs(upper[k].y() + lower[k].y()), std::abs(upper[k].x() - lower[k].x())});
+  Section sec = assemble(name.empty() ? where : name, upper, lower, asym < 1e-9);
   double area2 = 0;  // twice the signed area: > 0 for the counter-clockwise Selig order
   for (int i = 0; i < sec.size(); ++i) {
     const Vec2& a = sec.points[i];

@@ -45,7 +45,8 @@ Section parabolic_arc(double tau, int n_around);
 /// normalised to unit chord (leading edge = point of minimum x), interpolated by a cubic spline in
 /// arc length and resampled with cosine clustering on each surface. An open trailing edge (finite
 /// base) is closed by shearing each surface linearly in x so both meet at the mid-point of the base
-/// (the shape changes by at most half the base thickness, at the trailing edge).
+/// (the shape changes by at most half the base thickness, at the trailing edge). If the two
+/// surfaces mirror each other to 1e-9 the section is marked symmetric and made exactly so.
 Section selig_file(const std::filesystem::path& file, int n_around);
 
 }  // namespace cfd::mesh

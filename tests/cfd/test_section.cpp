@@ -91,6 +91,7 @@ TEST_CASE("selig coordinate file of naca 0012 reproduces the analytic section") 
   CHECK(s.name == "NACA 0012 (open trailing edge 0.00252)");
   CHECK(s.points[0].y() == doctest::Approx(0.0));
   CHECK(s.points[80].norm() < 1e-12);
+  CHECK(s.symmetric);  // the file's surfaces mirror each other
   // Every resampled point lies on the closed-TE polynomial within the shear (half the base, 0.13 % chord).
   double worst = 0;
   for (int i = 1; i < 160; ++i) {
@@ -102,6 +103,22 @@ TEST_CASE("selig coordinate file of naca 0012 reproduces the analytic section") 
   CHECK(max_thickness(s).first == doctest::Approx(0.12).epsilon(1e-2));
   std::filesystem::remove(file);
   CHECK_THROWS_WITH_AS(selig_file("/nonexistent/foil.dat", 160), doctest::Contains("cannot open"), MeshError);
+}
+
+TEST_CASE("selig file of a cambered section keeps its camber and area") {
+  const Section ref = naca4("2412", 120);
+  const auto file = std::filesystem::temp_directory_path() / "aerobif-test-naca2412.dat";
+  {
+    std::ofstream f(file);
+    f << "NACA 2412\n";
+    for (int i = 0; i < ref.size(); ++i) f << ref.points[i].x() << " " << ref.points[i].y() << "\n";
+    f << ref.points[0].x() << " " << ref.points[0].y() << "\n";  // Selig files repeat the trailing edge
+  }
+  const Section s = selig_file(file, 160);
+  std::filesystem::remove(file);
+  CHECK_FALSE(s.symmetric);
+  CHECK(signed_area(s) == doctest::Approx(signed_area(ref)).epsilon(2e-3));
+  CHECK(max_thickness(s).first == doctest::Approx(max_thickness(ref).first).epsilon(2e-3));
 }
 
 TEST_CASE("o-grid cells have positive area and the wall cells are normal to the surface") {
