@@ -76,7 +76,6 @@ Layer build_layer(const Section& section, const LayerSettings& st) {
     for (int i = 0; i <= m_last; ++i)
       if (!used[i]) throw MeshError(fmt::format("cfd mesh: gmsh output has no node at O-grid outer ring point {} ({:.6g}, {:.6g})", i, dom.ring[i].x(), dom.ring[i].y()));
   }
-  std::vector<int> interior_nodes;
   for (const auto& t : tri.interior)
     for (int v : t) {
       if (inside_id[v] >= 0) continue;

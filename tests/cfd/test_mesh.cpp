@@ -403,3 +403,62 @@ TEST_CASE("layers split into contiguous rank ranges of nearly equal size") {
 }
 
 }  // TEST_SUITE
+
+TEST_SUITE("cfd-mesh") {
+
+TEST_CASE("median dual of a block of unit cubes is the shifted lattice") {
+  // A 3 x 3 layer of unit squares stacked into 3 slabs: the dual of interior node is the unit cube
+  // around it, each dual face a unit square along its edge; corners get 1/8, edges 1/4, faces 1/2.
+  Layer L;
+  for (int j = 0; j < 4; ++j)
+    for (int i = 0; i < 4; ++i) {
+      L.points.emplace_back(i, j);
+      L.kind.push_back(i == 0 || i == 3 || j == 0 || j == 3 ? NodeKind::far_field : NodeKind::triangles);
+      L.blend.push_back(1.0);
+    }
+  for (int j = 0; j < 3; ++j)
+    for (int i = 0; i < 3; ++i) L.quads.push_back({4 * j + i, 4 * j + i + 1, 4 * j + i + 5, 4 * j + i + 4});
+  L.n_fluid = 16;
+  std::vector<SectionFrame> frames;
+  for (int k = 0; k < 4; ++k) frames.push_back({.y = double(k), .chord = 1, .twist = 0, .ref = Vec2(0.25, 0), .x_ref = 0.25});
+  LayeredMesh lm = stack_layers(L, frames, frames[0], -1, Marker::symmetry);
+  const EdgeMesh m(lm.topology, lm.coordinates);
+  const auto x = m.coordinates();
+  for (int v = 0; v < m.n_nodes(); ++v) {
+    int on_side = 0;
+    for (int d = 0; d < 3; ++d) on_side += x[v][d] == 0 || x[v][d] == 3;
+    CHECK(m.volume(v) == doctest::Approx(1.0 / (1 << on_side)).epsilon(1e-14));
+  }
+  for (std::size_t e = 0; e < m.edges().size(); ++e) {
+    const Edge ed = m.edges()[e];
+    const Vec3 d = x[ed.n1] - x[ed.n0];
+    int on_side = 0;  // faces of the block the edge lies in
+    for (int k = 0; k < 3; ++k)
+      if (d[k] == 0) on_side += x[ed.n0][k] == 0 || x[ed.n0][k] == 3;
+    CHECK((m.edge_area(static_cast<int>(e)) - d / (1 << on_side)).norm() < 1e-14);
+  }
+  CHECK(worst_closure(m.topology(), m.dual()) < 1e-15);
+  CHECK(m.topology().boundary_faces.size() == 6u * 9u);
+}
+
+}  // TEST_SUITE
+
+TEST_SUITE("cfd-mesh") {
+
+TEST_CASE("a wing between two symmetry planes has no tip cap") {
+  WingMeshSettings st;
+  st.layer.o_grid = {.n_normal = 8, .first_height = 1e-2, .growth = 1.25};
+  st.n_wing_layers = 3;
+  st.tip_clustering = 0;
+  st.n_beyond_layers = 0;
+  st.end_marker = Marker::symmetry;
+  const BuiltMesh b = build_wing_mesh(naca4("0012", 48), Planform::rectangular(1.0, 0.3), st);
+  check_dual(b.mesh);
+  CHECK(b.mesh.topology().tip_layer == -1);
+  CHECK(b.mesh.n_nodes() == 4 * b.layer.n_fluid);
+  CHECK(b.layer.interior_triangles.empty());
+  CHECK(boundary_sum(b.mesh, Marker::wall).norm() < 1e-12);
+  CHECK(boundary_sum(b.mesh, Marker::symmetry).norm() < 1e-9);  // the two planes cancel
+}
+
+}  // TEST_SUITE
