@@ -206,6 +206,15 @@ GmshTriangles gmsh_triangulate(const GmshDomain& domain, const GmshRun& run) {
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
   if (ec) throw MeshError(fmt::format("cfd mesh: {}: cannot create the Gmsh work directory: {}", dir.string(), ec.message()));
+  // A temporary directory goes away on every path out, errors included.
+  struct Cleanup {
+    const std::filesystem::path& dir;
+    bool active;
+    ~Cleanup() {
+      std::error_code e;
+      if (active) std::filesystem::remove_all(dir, e);
+    }
+  } cleanup{dir, temporary};
   const auto geo = dir / "mesh.geo", msh = dir / "mesh.msh", log = dir / "gmsh.log";
   {
     std::ofstream f(geo);
@@ -227,9 +236,7 @@ GmshTriangles gmsh_triangulate(const GmshDomain& domain, const GmshRun& run) {
   }
   if (code != 0 || !std::filesystem::exists(msh) || !error_line.empty())
     throw MeshError(fmt::format("cfd mesh: gmsh failed on {} (exit {}){}{}", geo.string(), code, error_line.empty() ? "" : ": ", error_line));
-  GmshTriangles tri = read_msh22(msh);
-  if (temporary) std::filesystem::remove_all(dir, ec);
-  return tri;
+  return read_msh22(msh);
 }
 
 }  // namespace cfd::mesh
