@@ -64,7 +64,7 @@ class LpcFollower {
     for (c.iterations = 1; c.iterations <= s_.max_newton_iterations; ++c.iterations) {
       L_.residual_jacobian(c.Z, ref, &R, &JR);
       if (!R.allFinite()) return std::nullopt;
-      c.test = L_.test(c.Z, ref, true);
+      c.test = L_.test(c.Z, ref, true, &JR);
       if (!c.test.ok || !c.test.grad.allFinite()) return std::nullopt;
       if (!newton_.factorize(JR, c.test.grad, row)) return std::nullopt;
       Vec rhs(N);
@@ -87,7 +87,7 @@ class LpcFollower {
   std::optional<Vec> tangent(const Vec& Z, const po::Orbit& ref, const Vec& row, const Vec& like) {
     SpMat JR;
     L_.residual_jacobian(Z, ref, nullptr, &JR);
-    const LpcSystem::Test t = L_.test(Z, ref, true);
+    const LpcSystem::Test t = L_.test(Z, ref, true, &JR);
     if (!t.ok || !newton_.factorize(JR, t.grad, row)) return std::nullopt;
     Vec e = Vec::Zero(L_.size());
     e[L_.size() - 1] = 1.0;

@@ -108,11 +108,13 @@ void LpcSystem::residual_jacobian(const Vec& Z, const po::Orbit& reference, Vec*
   JR->setFromTriplets(trip.begin(), trip.end());
 }
 
-LpcSystem::Test LpcSystem::test(const Vec& Z, const po::Orbit& reference, bool gradient) const {
+LpcSystem::Test LpcSystem::test(const Vec& Z, const po::Orbit& reference, bool gradient,
+                                const SpMat* JR_at_Z) const {
   Test t;
   const int K = r_rows();
-  SpMat JR;
-  residual_jacobian(Z, reference, nullptr, &JR);
+  SpMat JR_own;
+  if (!JR_at_Z) residual_jacobian(Z, reference, nullptr, &JR_own);
+  const SpMat& JR = JR_at_Z ? *JR_at_Z : JR_own;
   // [A b; cᵀ 0], A = the (U, T) columns of ∂R/∂Z.
   std::vector<Triplet> trip;
   trip.reserve(JR.nonZeros() + 2 * K);
@@ -149,9 +151,17 @@ LpcSystem::Test LpcSystem::test(const Vec& Z, const po::Orbit& reference, bool g
   if (!(vn > 0)) return t;
   Vec d = Vec::Zero(size());
   d.head(K) = t.v / vn;
-  const double h = std::cbrt(std::numeric_limits<double>::epsilon()) *
-                   std::max(1.0, Z.lpNorm<Eigen::Infinity>());
+  // The gradient only shapes the Newton matrix (g itself is exact), so a one-sided difference
+  // (relative error ~1e-8) costs a little convergence rate and nothing of accuracy.
+  const double eps = std::numeric_limits<double>::epsilon(), scale = std::max(1.0, Z.lpNorm<Eigen::Infinity>());
   SpMat Jp, Jm;
+  if (JR_at_Z) {
+    const double h = std::sqrt(eps) * scale;
+    residual_jacobian(Z + h * d, reference, nullptr, &Jp);
+    t.grad = -(Jp.transpose() * t.w - JR.transpose() * t.w) * (vn / h);
+    return t;
+  }
+  const double h = std::cbrt(eps) * scale;
   residual_jacobian(Z + h * d, reference, nullptr, &Jp);
   residual_jacobian(Z - h * d, reference, nullptr, &Jm);
   t.grad = -(Jp.transpose() * t.w - Jm.transpose() * t.w) * (vn / (2.0 * h));

@@ -47,8 +47,10 @@ class LpcSystem {
     Vec v, w;  ///< right and left null vectors (approximate away from the curve)
     bool ok = false;
   };
-  /// g, its gradient and the null vectors at Z. With gradient = false only g, v, w.
-  Test test(const Vec& Z, const po::Orbit& reference, bool gradient = true) const;
+  /// g, its gradient and the null vectors at Z. With gradient = false only g, v, w. `JR_at_Z`, when
+  /// given, is ∂R/∂Z at Z already assembled (by the caller's Newton step): it is reused, and the
+  /// gradient is then a one-sided difference, so one model Jacobian sweep is added instead of three.
+  Test test(const Vec& Z, const po::Orbit& reference, bool gradient = true, const SpMat* JR_at_Z = nullptr) const;
   /// Bordering vectors from the null vectors of an accepted point.
   void set_borders(const Vec& v, const Vec& w);
   /// First borders at a start point: two rounds of the bordered solve from generic vectors.
