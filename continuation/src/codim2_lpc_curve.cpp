@@ -171,6 +171,14 @@ LpcCurve half(LpcSystem& L, const Vec& Z0, int direction, const LpcCurveSettings
       return curve;
     }
     if (ds < s.ds_min) {
+      const double a = L.pa(Z), b = L.pb(Z);
+      for (const auto& [ga, gb] : s.generalised_hopf_points)
+        if (std::abs(a - ga) <= s.gh_distance * std::max(1.0, std::abs(ga)) &&
+            std::abs(b - gb) <= s.gh_distance * std::max(1.0, std::abs(gb))) {
+          curve.points.back().orbit = L.orbit(Z);
+          curve.stop_reason = "the cycle shrinks onto an equilibrium (generalised Hopf point)";
+          return curve;
+        }
       curve.complete = false;
       curve.stop_reason = "step size fell below ds_min";
       return curve;

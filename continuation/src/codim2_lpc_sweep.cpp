@@ -42,6 +42,11 @@ std::vector<Curve> lpc_curves_from_gh(std::shared_ptr<const System> sys, const V
                                       Labeler& labels,
                                       const std::function<void(const std::string&)>& note) {
   std::vector<Curve> out;
+  LpcCurveSettings with_gh = cs;
+  for (const Curve& h : hopf_curves)
+    for (const CurveSpecialPoint& gh : h.special)
+      if (h.type == PointType::HB && gh.type == PointType::GH)
+        with_gh.generalised_hopf_points.emplace_back(gh.point.pa, gh.point.pb);
   for (const Curve& h : hopf_curves) {
     if (h.type != PointType::HB) continue;
     for (const CurveSpecialPoint& gh : h.special) {
@@ -55,7 +60,7 @@ std::vector<Curve> lpc_curves_from_gh(std::shared_ptr<const System> sys, const V
       }
       Vec par = params;
       par[pb] = pb_value;
-      LpcCurve c = follow_lpc_curve(sys, par, pa, pb, *lpc, cs, labels);
+      LpcCurve c = follow_lpc_curve(sys, par, pa, pb, *lpc, with_gh, labels);
       if (c.points.empty()) {
         if (note) note(gh.label + ": no LPC curve: " + c.stop_reason);
         continue;

@@ -8,6 +8,7 @@
 #include <memory>
 #include <string>
 #include <vector>
+#include <utility>
 
 #include "cont/point.hpp"
 #include "cont/po/collocation.hpp"
@@ -51,6 +52,12 @@ struct LpcCurveSettings {
   /// max − min) falls below this times max(1, |u|∞).
   double min_amplitude = 1e-4;
   double period_limit_factor = 25.0;
+  /// (pa, pb) of known generalised Hopf points. Approaching one, the cycle shrinks and the
+  /// collocation system degenerates before its amplitude is small enough to be recognised: a step
+  /// failure within gh_distance·max(1, |p|) of such a point (in each parameter) is the regular end
+  /// there, not an early stop.
+  std::vector<std::pair<double, double>> generalised_hopf_points;
+  double gh_distance = 1e-3;
 };
 
 struct LpcCurveObserver {
