@@ -61,6 +61,16 @@ double zero_amplitude_parameter(double p0, double h0, double p1, double h1) {
   if (std::abs(d) < 1e-3 * (h0 * h0 + h1 * h1)) return p0 + (p1 - p0) * h0 / (h0 + h1);
   return p0 + (p1 - p0) / d * h0 * h0;
 }
+/// (p, T, max and min of every state over the orbit): where the branch is, for recognising a return.
+Vec signature(const Orbit& o) {
+  const int n = o.n();
+  Vec s(2 + 2 * n);
+  s[0] = o.p;
+  s[1] = o.T;
+  s.segment(2, n) = o.U.rowwise().maxCoeff();
+  s.segment(2 + n, n) = o.U.rowwise().minCoeff();
+  return s;
+}
 /// Nearest non-trivial multiplier of `f` to z.
 int nearest(const FloquetResult& f, Complex z) {
   int best = -1;
@@ -112,6 +122,7 @@ PeriodicContinuer::PeriodicContinuer(const PeriodicProblem& prob, const Periodic
   cur_.tangent = std::move(start.tangent);
   reference_ = std::move(start.reference);
   period_limit_ = s_.period_limit_factor * cur_.orbit.T;
+  signatures_.push_back(signature(cur_.orbit));
   half_shift_ = half_shift(cur_.orbit, prob_.scheme());
   max_half_shift_ = half_shift_.cwiseAbs().maxCoeff();
   // Multipliers of the starting orbit (at a Hopf point: e^{λT} of the equilibrium).
@@ -187,6 +198,23 @@ void PeriodicContinuer::add_end(const std::string& note) {
   sp.bracket = {sp.point.orbit.p, sp.point.orbit.p};
   sp.note = note;
   branch_.special.push_back(std::move(sp));
+}
+
+int PeriodicContinuer::earlier_segment_through(const Vec& sig) const {
+  const int m = static_cast<int>(signatures_.size());
+  if (m < 2) return -1;
+  const Vec step = sig - signatures_.back();
+  // Segments ending at least 4 points back: the current step's neighbours lie on it trivially.
+  for (int k = 0; k + 1 < m - 4; ++k) {
+    const Vec& a = signatures_[k];
+    const Vec ab = signatures_[k + 1] - a;
+    const double len2 = ab.squaredNorm();
+    if (!(len2 > 0) || ab.dot(step) <= 0) continue;
+    const double t = (sig - a).dot(ab) / len2;
+    if (t < 0.0 || t > 1.0) continue;
+    if ((sig - a - t * ab).norm() < 0.05 * std::sqrt(len2)) return k;
+  }
+  return -1;
 }
 
 void PeriodicContinuer::stop(const std::string& reason, bool complete) {
@@ -384,6 +412,16 @@ bool PeriodicContinuer::advance() {
            true);
       return false;
     }
+    // A closed family (or one that has joined one) comes back onto its own earlier points: the
+    // signature lies on an old step's chord, moving the same way. Followed again it would only
+    // repeat its special points.
+    const Vec sig = signature(cand->orbit);
+    if (const int k = earlier_segment_through(sig); k >= 0) {
+      stop(fmt::format("returned to its own points {} to {} at p = {:.10g}: a closed family of cycles, not followed again",
+                       k, k + 1, cand->orbit.p),
+           true);
+      return false;
+    }
     bool leaves = false;
     if (s_.detect && branch_.points.size() > 1) {
       const auto t1 = std::chrono::steady_clock::now();
@@ -405,6 +443,7 @@ bool PeriodicContinuer::advance() {
     reference_ = cur_.orbit;
     branch_.points.push_back(make_point(cur_));
     max_amplitude_ = std::max(max_amplitude_, amplitude(cur_.orbit));
+    signatures_.push_back(sig);
     half_shift_ = d_cand;
     max_half_shift_ = std::max(max_half_shift_, h_cand);
     ++steps_;

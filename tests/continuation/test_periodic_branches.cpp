@@ -2,6 +2,8 @@
 // |Δp| ≤ 1e-5·max(1, |p|); the trivial Floquet multiplier within 1e-6 of 1.
 #include <doctest/doctest.h>
 
+#include <algorithm>
+
 #include <cont/equilibrium_run.hpp>
 #include <cont/po/period_doubling.hpp>
 #include <cont/po/periodic_continuer.hpp>
@@ -356,4 +358,72 @@ TEST_CASE("a period-doubled branch joining two PD points ends at the second one"
   CHECK(p_max > 0.65);
   CHECK(p_max < 0.7);
   CHECK(d.points.back().orbit.p > 0.65);  // it did not go round again
+}
+
+namespace {
+/// Cycles r² = 2 ± √(1 − mu²) (ω = 1): a closed family in (mu, r) with folds at mu = ±1 and no
+/// Hopf point, the rate of r being r(1 − mu² − (r² − 2)²).
+struct CycleIsola {
+  std::vector<std::string> names{"mu"};
+  int dim() const { return 2; }
+  const std::vector<std::string>& param_names() const { return names; }
+  void rhs(CVecRef u, CVecRef p, VecRef f) const {
+    const double x = u[0], y = u[1], r2 = x * x + y * y;
+    const double g = 1.0 - p[0] * p[0] - (r2 - 2.0) * (r2 - 2.0);
+    f[0] = g * x - y;
+    f[1] = g * y + x;
+  }
+};
+}  // namespace
+
+TEST_CASE("a closed family of cycles is followed once round and stops where it returns") {
+  auto sys = wrap(CycleIsola{});
+  Vec params(1);
+  params << 0.0;
+  PeriodicSettings ps;
+  ps.ntst = 20;
+  ps.ds = 0.05;
+  ps.ds_max = 0.1;
+  ps.p_min = -2.0;
+  ps.p_max = 2.0;
+  ps.max_points = 500;
+  PeriodicProblem prob(sys, params, 0, ps.ncol);
+  PeriodicStart st;
+  st.orbit.mesh = uniform_mesh(ps.ntst);
+  st.orbit.m = ps.ncol;
+  st.orbit.U = Mat::Zero(2, ps.ntst * ps.ncol + 1);
+  const double r0 = std::sqrt(3.0);  // mu = 0 on the outer half
+  for (int c = 0; c < st.orbit.nodes(); ++c) {
+    const double t = double(c) / (st.orbit.nodes() - 1);
+    st.orbit.U(0, c) = r0 * std::cos(2 * M_PI * t);
+    st.orbit.U(1, c) = r0 * std::sin(2 * M_PI * t);
+  }
+  st.orbit.T = 2 * M_PI;
+  st.orbit.p = 0.0;
+  st.tangent = st.orbit;
+  st.tangent.U.setZero();
+  st.tangent.T = 0.0;
+  st.tangent.p = 1.0;
+  st.reference = st.orbit;
+  st.from = "start";
+  Labeler labels;
+  PeriodicContinuer run(prob, ps, labels, st, 1);
+  while (run.advance()) {
+  }
+  const PeriodicBranch& br = run.branch();
+  CAPTURE(br.stop_reason);
+  CHECK(br.complete);
+  CHECK(br.stop_reason.find("closed family") != std::string::npos);
+  std::vector<double> folds;
+  for (const auto& sp : br.special)
+    if (sp.type == PointType::LPC) folds.push_back(sp.point.orbit.p);
+  REQUIRE(folds.size() == 2);  // once round: mu = 1 and mu = -1, not again
+  std::sort(folds.begin(), folds.end());
+  CHECK(folds[0] == doctest::Approx(-1.0).epsilon(1e-5));
+  CHECK(folds[1] == doctest::Approx(1.0).epsilon(1e-5));
+  for (const auto& pt : br.points) {
+    const double r2 = pt.orbit.U.col(0).squaredNorm(), mu = pt.orbit.p;
+    CHECK(std::abs(mu * mu + (r2 - 2) * (r2 - 2) - 1.0) < 1e-6);
+  }
+  CHECK(br.points.size() < 250);
 }

@@ -6,6 +6,7 @@
 #include <functional>
 #include <map>
 #include <optional>
+#include <vector>
 
 #include "cont/po/periodic_branch.hpp"
 #include "cont/po/periodic_problem.hpp"
@@ -87,6 +88,9 @@ class PeriodicContinuer {
   int steps_ = 0;
   int first_step_tries_ = 0;
   double max_amplitude_ = 0.0;  ///< largest orbit amplitude seen on the branch
+  std::vector<Vec> signatures_;  ///< signature() of every accepted point (row order)
+  /// Row k of the old step k -> k + 1 that `sig` lies on, moving the same way; −1 if none.
+  int earlier_segment_through(const Vec& sig) const;
   Mat half_shift_;               ///< u(t) − u(t + ½) of the current orbit (see half_shift)
   double max_half_shift_ = 0.0;  ///< its largest max-norm seen on the branch
   bool finished_ = false;
