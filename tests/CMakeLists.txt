@@ -59,6 +59,12 @@ add_test(NAME "long: sweep hgw-sweep-betaeta with 4+4+4 modes"
                  --set model.options.modes_v=4 --set model.options.modes_w=4 --set model.options.modes_phi=4
                  --out ${PROJECT_BINARY_DIR}/long-runs/hgw-sweep-betaeta --quiet --no-plot)
 set_tests_properties("long: sweep hgw-sweep-betaeta with 4+4+4 modes" PROPERTIES LABELS long TIMEOUT 3600)
+# Hopf curves at alpha0 = 2.8 with the LPC curves born at their GH points (about 3 min of CPU); exit 0
+# means no curve stopped early.
+add_test(NAME "long: sweep hgw-sweep-hysteresis"
+         COMMAND aerobif sweep ${PROJECT_SOURCE_DIR}/models/cases/hgw-sweep-hysteresis.toml
+                 --out ${PROJECT_BINARY_DIR}/long-runs/hgw-sweep-hysteresis --quiet --no-plot)
+set_tests_properties("long: sweep hgw-sweep-hysteresis" PROPERTIES LABELS long TIMEOUT 3600)
 
 # Verification by a second method (issue 4): labelled LCO points of those diagrams checked by time
 # integration, each after its diagram (fixture): start on the stored orbit, "verdict: confirmed"
