@@ -5,7 +5,7 @@ Axes: the second parameter p_b (the swept one, e.g. beta_eta) horizontal, the fi
 p_a (the diagram's continuation parameter, e.g. the speed V) vertical: a flutter boundary reads
 as V(beta_eta), the convention of the paper's Fig. 9.
 Hopf (HB) curves solid where supercritical (l1 < 0), dashed where subcritical (l1 > 0), dotted
-where l1 is not known; fold (LP) curves dash-dot in another colour (with a family: in the
+where l1 is not known; fold (LP) curves dash-dot and fold-of-cycles (LPC) curves dotted in other colours (with a family: in the
 member's colour, thinner). Codimension-2 points (BT, CP, GH, ZH, HH) marked and labelled. The
 thick translucent line is the first-instability boundary: at each p_b, the lowest p_a over all
 Hopf curves where the rest of the spectrum is stable (n_unstable_other == 0). Family members in
@@ -129,6 +129,7 @@ def main():
         marks = []  # codimension-2 points: (x, y, type, label)
         hopf_colour = colours[k % len(colours)]
         fold_colour = hopf_colour if family else colours[1]
+        lpc_colour = hopf_colour if family else colours[2]
         for c in curves:
             pts = c["points"]
             if not pts:
@@ -141,6 +142,9 @@ def main():
                         continue  # a lone end point (BT: l1 undefined) joins its neighbour's run
                     ax.plot(xs[i:j + 1], ys[i:j + 1], color=hopf_colour, lw=1.5, ls=styles[crit])
                     seen_styles.add(crit)
+            elif c["type"] == "LPC":  # folds of cycles: with the subcritical Hopf curve they bound hysteresis
+                ax.plot(xs, ys, color=lpc_colour, lw=1.0 if family else 1.5, ls=(0, (1, 1.5)))
+                seen_styles.add("lpc")
             else:
                 ax.plot(xs, ys, color=fold_colour, lw=1.0 if family else 1.5, ls="-.")
                 seen_styles.add("fold")
@@ -183,6 +187,8 @@ def main():
         handles.append(Line2D([], [], color=grey if family else colours[0], ls=":", label="Hopf, l1 unknown"))
     if "fold" in seen_styles:
         handles.append(Line2D([], [], color=grey if family else colours[1], ls="-.", label="fold (LP)"))
+    if "lpc" in seen_styles:
+        handles.append(Line2D([], [], color=grey if family else colours[2], ls=(0, (1, 1.5)), label="fold of cycles (LPC)"))
     if "envelope" in seen_styles:
         handles.append(Line2D([], [], color=grey if family else colours[0], lw=6, alpha=0.25,
                               label="first instability (rest of spectrum stable)"))
