@@ -5,12 +5,14 @@
 //   aerobif verify RUN_DIR/LABEL | RUN_DIR --branch ID --p VALUE [--solver rom] [--periods N] [--out DIR]
 //   aerobif sweep CASE.toml [--out DIR] [--set NAME=VALUE ...] [--jobs N] [--quiet] [--no-plot]
 //   aerobif optimize CASE.toml [--out DIR] [--set NAME=VALUE ...] [--quiet] [--no-plot]
+//   aerobif cfd CASE.toml [--out DIR] [--set cfd.KEY=VALUE ...] [--restart] [--quiet]
 //   aerobif list RUN_DIR
 //   aerobif plot RUN_DIR [--measure NAME] [--units si|imperial]
 // Exit codes: 0 complete, 1 internal error, 2 bad input, 3 partial result.
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
+#include "aerobif/cmd_cfd.hpp"  // cfd
 #include "aerobif/cmd_diagram.hpp"
 #include "aerobif/cmd_inspect.hpp"
 #include "aerobif/cmd_optimize.hpp"  // optimize
@@ -138,6 +140,19 @@ int main(int argc, char** argv) {
   op->add_flag("--no-plot", op_no_plot, "write the data only, no optimize.png/svg");
   // ---- end optimize ----
 
+  // ---- cfd (cmd_cfd.hpp) ----
+  CfdOptions cfd;
+  cfd.argv = diagram.argv;
+  auto* cf = app.add_subcommand("cfd", "Steady Euler flow on a layered wing or quasi-2D aerofoil mesh ([cfd] table): "
+                                       "residual history, CL/CD/CM and span loading, surface Cp, ParaView solution, "
+                                       "checkpoints");
+  cf->add_option("case", cfd.case_file, "case file (TOML) with a [cfd] table")->required();
+  cf->add_option("--out", cfd.out_dir, "run directory (default: runs/<case name>)");
+  cf->add_option("--set", cfd.set, "override a dotted key of the [cfd] table (e.g. cfd.flow.mach=0.7); repeatable");
+  cf->add_flag("--restart", cfd.restart, "continue from the run directory's checkpoint.bin");
+  cf->add_flag("--quiet,-q", cfd.quiet, "no residual history and no summary on the terminal");
+  // ---- end cfd ----
+
   std::string list_dir;
   auto* ls = app.add_subcommand("list", "List the labelled points of a run directory");
   ls->add_option("run_dir", list_dir, "run directory")->required();
@@ -184,6 +199,7 @@ int main(int argc, char** argv) {
       optimize.plot = !op_no_plot;
       return run_optimize(optimize);
     }
+    if (*cf) return run_cfd(cfd);  // cfd
     if (*ls) return run_list(list_dir);
     if (*pl) return run_plot(plot);
   } catch (const InputError& e) {

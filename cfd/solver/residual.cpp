@@ -1,0 +1,212 @@
+#include "cfd/solver/residual.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "cfd/solver/roe.hpp"
+
+namespace cfd::solver {
+
+void Workspace::resize(int n) {
+  q.resize(n);
+  grad.resize(n);
+  phi.resize(n, Primitive{1, 1, 1, 1, 1});
+  dmin.resize(n);
+  dmax.resize(n);
+}
+
+Primitive far_field_state(const Primitive& q, const double* n, const FreeStream& inf) {
+  constexpr double gm1 = gamma_gas - 1;
+  const Primitive qi = inf.primitive();
+  const double ai = sound_speed(q), ainf = 1.0;
+  const double uni = q[1] * n[0] + q[2] * n[1] + q[3] * n[2];
+  const double uninf = qi[1] * n[0] + qi[2] * n[1] + qi[3] * n[2];
+  if (std::abs(uninf) >= ainf) return uninf < 0 ? qi : q;  // supersonic: all waves one way
+  const double r_out = uni + 2 * ai / gm1;      // leaves through the boundary: from inside
+  const double r_in = uninf - 2 * ainf / gm1;   // enters: from the free stream
+  const double un = 0.5 * (r_out + r_in);
+  const double a = 0.25 * gm1 * (r_out - r_in);
+  const Primitive& up = un > 0 ? q : qi;  // entropy and tangential velocity: upwind side
+  const double unup = un > 0 ? uni : uninf;
+  const double s = up[4] / std::pow(up[0], gamma_gas);
+  Primitive b;
+  b[0] = std::pow(a * a / (gamma_gas * s), 1 / gm1);
+  for (int k = 0; k < 3; ++k) b[1 + k] = up[1 + k] + (un - unup) * n[k];
+  b[4] = b[0] * a * a / gamma_gas;
+  return b;
+}
+
+namespace {
+
+/// Venkatakrishnan's smooth limiter: phi for an extrapolated change d2 toward a neighbour range d1.
+inline double venkat(double d1, double d2, double eps2) {
+  const double num = d1 * d1 + eps2 + 2 * d1 * d2;
+  const double den = d1 * d1 + 2 * d2 * d2 + d1 * d2 + eps2;
+  return den > 0 ? std::min(1.0, num / den) : 1.0;
+}
+
+void green_gauss(const Level& level, Workspace& ws) {
+  const auto& m = *level.mesh;
+  const auto edges = m.edges();
+  const int n = m.n_nodes();
+  for (int i = 0; i < n; ++i)
+    for (auto& row : ws.grad[i].g) row[0] = row[1] = row[2] = 0;
+  // Difference form 0.5 (q_j - q_i) s_ij: equal to the face-average form because every control
+  // volume closes, and exactly zero for a uniform field (no boundary term needed).
+  for (std::size_t e = 0; e < edges.size(); ++e) {
+    const int a = edges[e].n0, b = edges[e].n1;
+    const double* s = m.edge_area(int(e)).data();
+    const Primitive& qa = ws.q[a];
+    const Primitive& qb = ws.q[b];
+    Gradient& ga = ws.grad[a];
+    Gradient& gb = ws.grad[b];
+    for (int k = 0; k < n_vars; ++k) {
+      const double h = 0.5 * (qb[k] - qa[k]);
+      for (int d = 0; d < 3; ++d) {
+        ga.g[k][d] += h * s[d];
+        gb.g[k][d] += h * s[d];  // -(q_a - q_b)/2 * (-s)
+      }
+    }
+  }
+  for (int i = 0; i < n; ++i) {
+    const double iv = 1.0 / m.volume(i);
+    for (auto& row : ws.grad[i].g) row[0] *= iv, row[1] *= iv, row[2] *= iv;
+  }
+  // The flow is mirror-symmetric across a symmetry plane, so the normal derivative vanishes
+  // there. Without this, a quasi-2D slab (every node on a plane) reconstructs both sides of a
+  // spanwise face to the same mid-point value: no upwind dissipation across the slab, and a mode
+  // odd between the layers never decays (it stalled the M = 0.8 case at a drop of 3e-6).
+  const auto bv = m.boundary_vertices();
+  for (std::size_t v = 0; v < bv.size(); ++v) {
+    if (level.vertex_kind[v] != BoundaryKind::symmetry) continue;
+    const mesh::Vec3 nv = m.boundary_area(int(v)).normalized();
+    for (auto& row : ws.grad[bv[v].node].g) {
+      const double d = row[0] * nv[0] + row[1] * nv[1] + row[2] * nv[2];
+      for (int k = 0; k < 3; ++k) row[k] -= d * nv[k];
+    }
+  }
+}
+
+void venkatakrishnan(const Level& level, const ResidualOptions& o, Workspace& ws) {
+  const auto& m = *level.mesh;
+  const auto edges = m.edges();
+  const auto x = m.coordinates();
+  const int n = m.n_nodes();
+  Primitive lo = ws.q[0], hi = ws.q[0];
+  for (int i = 0; i < n; ++i) {
+    ws.dmin[i] = ws.dmax[i] = Primitive{0, 0, 0, 0, 0};
+    ws.phi[i] = Primitive{1, 1, 1, 1, 1};
+    for (int k = 0; k < n_vars; ++k) lo[k] = std::min(lo[k], ws.q[i][k]), hi[k] = std::max(hi[k], ws.q[i][k]);
+  }
+  Primitive eps2;
+  for (int k = 0; k < n_vars; ++k) eps2[k] = std::pow(o.limiter_k * (hi[k] - lo[k]), 2) + 1e-300;
+  for (const mesh::Edge& e : edges) {
+    const int a = e.n0, b = e.n1;
+    for (int k = 0; k < n_vars; ++k) {
+      const double d = ws.q[b][k] - ws.q[a][k];
+      ws.dmax[a][k] = std::max(ws.dmax[a][k], d), ws.dmin[a][k] = std::min(ws.dmin[a][k], d);
+      ws.dmax[b][k] = std::max(ws.dmax[b][k], -d), ws.dmin[b][k] = std::min(ws.dmin[b][k], -d);
+    }
+  }
+  for (const mesh::Edge& e : edges) {
+    const int a = e.n0, b = e.n1;
+    const mesh::Vec3 h = 0.5 * (x[b] - x[a]);
+    for (int k = 0; k < n_vars; ++k) {
+      const double* ga = ws.grad[a].g[k];
+      const double* gb = ws.grad[b].g[k];
+      const double da = ga[0] * h[0] + ga[1] * h[1] + ga[2] * h[2];
+      const double db = -(gb[0] * h[0] + gb[1] * h[1] + gb[2] * h[2]);
+      if (da != 0) ws.phi[a][k] = std::min(ws.phi[a][k], venkat(da > 0 ? ws.dmax[a][k] : ws.dmin[a][k], da, eps2[k]));
+      if (db != 0) ws.phi[b][k] = std::min(ws.phi[b][k], venkat(db > 0 ? ws.dmax[b][k] : ws.dmin[b][k], db, eps2[k]));
+    }
+  }
+}
+
+}  // namespace
+
+void compute_residual(const Level& level, std::span<const Conserved> w, const FreeStream& inf,
+                      const ResidualOptions& o, Workspace& ws, std::span<Conserved> r) {
+  const auto& m = *level.mesh;
+  const int n = m.n_nodes();
+  if (int(ws.q.size()) != n) ws.resize(n);
+  for (int i = 0; i < n; ++i) {
+    ws.q[i] = to_primitive(w[i]);
+    r[i] = Conserved{0, 0, 0, 0, 0};
+  }
+  const auto edges = m.edges();
+  const auto x = m.coordinates();
+  const bool second = o.order >= 2;
+  if (second) {
+    green_gauss(level, ws);
+    if (o.limiter == Limiter::venkatakrishnan) {
+      if (!ws.limiter_frozen || !ws.phi_valid) venkatakrishnan(level, o, ws);
+      ws.phi_valid = true;
+    } else {
+      for (auto& p : ws.phi) p = Primitive{1, 1, 1, 1, 1};
+    }
+  }
+
+  for (std::size_t e = 0; e < edges.size(); ++e) {
+    const int a = edges[e].n0, b = edges[e].n1;
+    const double* s = m.edge_area(int(e)).data();
+    Primitive ql = ws.q[a], qr = ws.q[b];
+    if (second) {
+      const mesh::Vec3 h = 0.5 * (x[b] - x[a]);
+      Primitive tl, tr;
+      for (int k = 0; k < n_vars; ++k) {
+        const double* ga = ws.grad[a].g[k];
+        const double* gb = ws.grad[b].g[k];
+        tl[k] = ql[k] + ws.phi[a][k] * (ga[0] * h[0] + ga[1] * h[1] + ga[2] * h[2]);
+        tr[k] = qr[k] - ws.phi[b][k] * (gb[0] * h[0] + gb[1] * h[1] + gb[2] * h[2]);
+      }
+      // A reconstruction that makes density or pressure non-positive falls back to first order.
+      if (tl[0] > 0 && tl[4] > 0 && tr[0] > 0 && tr[4] > 0) ql = tl, qr = tr;
+    }
+    const Conserved f = roe_flux(ql, qr, s, o.entropy_fix);
+    Conserved& ra = r[a];
+    Conserved& rb = r[b];
+    for (int k = 0; k < n_vars; ++k) ra[k] += f[k], rb[k] -= f[k];
+  }
+
+  const auto bv = m.boundary_vertices();
+  for (std::size_t v = 0; v < bv.size(); ++v) {
+    const int i = bv[v].node;
+    const double* s = m.boundary_area(int(v)).data();
+    const Primitive& q = ws.q[i];
+    Conserved f;
+    if (level.vertex_kind[v] == BoundaryKind::far_field) {
+      const double area = std::sqrt(s[0] * s[0] + s[1] * s[1] + s[2] * s[2]);
+      const double nrm[3] = {s[0] / area, s[1] / area, s[2] / area};
+      f = euler_flux(far_field_state(q, nrm, inf), s);
+    } else {
+      f = {0, q[4] * s[0], q[4] * s[1], q[4] * s[2], 0};
+    }
+    for (int k = 0; k < n_vars; ++k) r[i][k] += f[k];
+  }
+}
+
+void spectral_radius(const Level& level, std::span<const Conserved> w, std::vector<double>& lambda) {
+  const auto& m = *level.mesh;
+  const int n = m.n_nodes();
+  lambda.assign(n, 0.0);
+  const auto edges = m.edges();
+  for (std::size_t e = 0; e < edges.size(); ++e) {
+    const int a = edges[e].n0, b = edges[e].n1;
+    const mesh::Vec3& s = m.edge_area(int(e));
+    const Primitive qa = to_primitive(w[a]), qb = to_primitive(w[b]);
+    const double un = 0.5 * ((qa[1] + qb[1]) * s[0] + (qa[2] + qb[2]) * s[1] + (qa[3] + qb[3]) * s[2]);
+    const double c = 0.5 * (sound_speed(qa) + sound_speed(qb));
+    const double l = std::abs(un) + c * std::sqrt(s[0] * s[0] + s[1] * s[1] + s[2] * s[2]);
+    lambda[a] += l, lambda[b] += l;
+  }
+  const auto bv = m.boundary_vertices();
+  for (std::size_t v = 0; v < bv.size(); ++v) {
+    const int i = bv[v].node;
+    const mesh::Vec3& s = m.boundary_area(int(v));
+    const Primitive q = to_primitive(w[i]);
+    lambda[i] += std::abs(q[1] * s[0] + q[2] * s[1] + q[3] * s[2]) +
+                 sound_speed(q) * std::sqrt(s[0] * s[0] + s[1] * s[1] + s[2] * s[2]);
+  }
+}
+
+}  // namespace cfd::solver

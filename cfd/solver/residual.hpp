@@ -1,0 +1,56 @@
+// The steady Euler residual on the median dual: one Roe flux per interior dual face (edge loop,
+// scattered to both nodes), the boundary fluxes per boundary vertex, MUSCL reconstruction of the
+// primitive variables to the edge mid-point with Green–Gauss nodal gradients and the
+// Venkatakrishnan limiter (Wang's scale-free epsilon). The residual is a function of the state,
+// the free stream and the mesh metrics only (the workspace holds scratch and, when frozen, the
+// limiter), so a deforming mesh or a coupled time step just calls it again.
+#pragma once
+
+#include <span>
+#include <vector>
+
+#include "cfd/solver/gas.hpp"
+#include "cfd/solver/level.hpp"
+
+namespace cfd::solver {
+
+enum class Limiter : std::uint8_t { none, venkatakrishnan };
+
+struct ResidualOptions {
+  int order = 2;                        ///< 1: first order (node values), 2: MUSCL
+  Limiter limiter = Limiter::venkatakrishnan;
+  double limiter_k = 0.05;              ///< Wang: epsilon = K (max q - min q over the field), per variable [-]
+  double entropy_fix = 0.05;            ///< Harten delta / (|u.n| + a) [-]
+};
+
+/// Nodal gradient of the five primitive variables: g[var][x|y|z].
+struct Gradient {
+  double g[n_vars][3];
+};
+
+/// Scratch of one level, kept between calls (no allocation per residual).
+struct Workspace {
+  std::vector<Primitive> q;      ///< primitive variables per node
+  std::vector<Gradient> grad;    ///< Green–Gauss gradients
+  std::vector<Primitive> phi;    ///< limiter per node and variable, in [0, 1]
+  std::vector<Primitive> dmin, dmax;  ///< neighbour min / max of q - q_i
+  bool limiter_frozen = false;   ///< keep phi as it is (limiter freezing: lets the residual fall to 1e-8)
+  bool phi_valid = false;        ///< phi holds a computed limiter
+  void resize(int n);
+};
+
+/// r[i] = sum over the dual faces of node i of the outward flux [per unit non-dimensional time]:
+/// dw_i/dt = -r_i / V_i. Nodes outside [level.node_begin, level.node_end) are left zero.
+void compute_residual(const Level& level, std::span<const Conserved> w, const FreeStream& inf,
+                      const ResidualOptions& options, Workspace& ws, std::span<Conserved> r);
+
+/// Boundary state of the characteristic far field for interior primitive q and outward unit
+/// normal n (Riemann invariants u.n +- 2a/(gamma - 1), entropy and tangential velocity from the
+/// upwind side; supersonic in- and outflow take everything from outside / inside).
+Primitive far_field_state(const Primitive& q, const double* n, const FreeStream& inf);
+
+/// Spectral radius sum_faces (|u.s| + a |s|) of every node [m^3 / (m / a_inf)]: local time step
+/// dt_i = CFL V_i / lambda_i.
+void spectral_radius(const Level& level, std::span<const Conserved> w, std::vector<double>& lambda);
+
+}  // namespace cfd::solver

@@ -1,0 +1,63 @@
+// Roe's approximate Riemann solver with Harten's entropy fix (Roe, J. Comput. Phys. 43, 1981;
+// Harten, J. Comput. Phys. 49, 1983), in the wave-by-wave form of Blazek, "Computational Fluid
+// Dynamics: Principles and Applications", sec. 4.3.3: the flux through a face of area vector s is
+//   F = (F(q_L) + F(q_R)) s / 2  -  |A_roe| (w_R - w_L) |s| / 2,
+// the dissipation written as the three acoustic / entropy-shear / acoustic waves.
+#pragma once
+
+#include <cmath>
+
+#include "cfd/solver/gas.hpp"
+
+namespace cfd::solver {
+
+/// Flux through the face with area vector s [m^2] (directed L -> R) for the primitive states
+/// left and right of it. entropy_fix: Harten's delta as a fraction of the face's spectral radius
+/// |u.n| + a (0 = none); it keeps expansion shocks out where an eigenvalue passes through zero.
+inline Conserved roe_flux(const Primitive& L, const Primitive& R, const double* s, double entropy_fix) {
+  constexpr double g = gamma_gas, gm1 = gamma_gas - 1;
+  const double area = std::sqrt(s[0] * s[0] + s[1] * s[1] + s[2] * s[2]);
+  const double n[3] = {s[0] / area, s[1] / area, s[2] / area};
+
+  const double HL = g / gm1 * L[4] / L[0] + 0.5 * (L[1] * L[1] + L[2] * L[2] + L[3] * L[3]);
+  const double HR = g / gm1 * R[4] / R[0] + 0.5 * (R[1] * R[1] + R[2] * R[2] + R[3] * R[3]);
+  const double sl = std::sqrt(L[0]), sr = std::sqrt(R[0]), wl = sl / (sl + sr), wr = 1 - wl;
+  const double rho = sl * sr;
+  const double u = wl * L[1] + wr * R[1], v = wl * L[2] + wr * R[2], w = wl * L[3] + wr * R[3];
+  const double H = wl * HL + wr * HR;
+  const double q2 = u * u + v * v + w * w;
+  const double a = std::sqrt(std::max(gm1 * (H - 0.5 * q2), 1e-300));
+  const double un = u * n[0] + v * n[1] + w * n[2];
+
+  const double unL = L[1] * n[0] + L[2] * n[1] + L[3] * n[2];
+  const double unR = R[1] * n[0] + R[2] * n[1] + R[3] * n[2];
+  const double dp = R[4] - L[4], dr = R[0] - L[0], dun = unR - unL;
+  const double du = R[1] - L[1], dv = R[2] - L[2], dw = R[3] - L[3];
+
+  double l1 = std::abs(un - a), l2 = std::abs(un), l5 = std::abs(un + a);
+  if (entropy_fix > 0) {
+    const double d = entropy_fix * (std::abs(un) + a);
+    auto fix = [d](double l) { return l < d ? 0.5 * (l * l + d * d) / d : l; };
+    l1 = fix(l1), l2 = fix(l2), l5 = fix(l5);
+  }
+
+  const double c1 = l1 * (dp - rho * a * dun) / (2 * a * a);
+  const double c5 = l5 * (dp + rho * a * dun) / (2 * a * a);
+  const double c2 = l2 * (dr - dp / (a * a));
+  const double c3 = l2 * rho;  // shear waves: velocity jump minus its normal part
+  const double su = du - dun * n[0], sv = dv - dun * n[1], sw = dw - dun * n[2];
+
+  Conserved d;
+  d[0] = c1 + c2 + c5;
+  d[1] = c1 * (u - a * n[0]) + c2 * u + c3 * su + c5 * (u + a * n[0]);
+  d[2] = c1 * (v - a * n[1]) + c2 * v + c3 * sv + c5 * (v + a * n[1]);
+  d[3] = c1 * (w - a * n[2]) + c2 * w + c3 * sw + c5 * (w + a * n[2]);
+  d[4] = c1 * (H - a * un) + c2 * 0.5 * q2 + c3 * (u * du + v * dv + w * dw - un * dun) + c5 * (H + a * un);
+
+  const Conserved fl = euler_flux(L, s), fr = euler_flux(R, s);
+  Conserved f;
+  for (int k = 0; k < n_vars; ++k) f[k] = 0.5 * (fl[k] + fr[k] - area * d[k]);
+  return f;
+}
+
+}  // namespace cfd::solver

@@ -1,0 +1,101 @@
+// Steady state by explicit multistage Runge–Kutta with local time stepping (pseudo-time, CFL on
+// the dual volume's spectral radius), optional central implicit residual smoothing, limiter
+// freezing, divergence detection and checkpoints. The caller owns the loop:
+//   cfd::solver::SteadySolver s{level, inf, residual_options, settings};
+//   s.initialise_free_stream();
+//   while (!s.converged() && s.iteration() < settings.max_iterations) s.iterate();
+#pragma once
+
+#include <filesystem>
+#include <span>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "cfd/solver/residual.hpp"
+
+namespace cfd::solver {
+
+enum class TimeScheme : std::uint8_t {
+  rk5,  ///< 5 stages, coefficients 0.0695 0.1602 0.2898 0.5060 1 (Blazek, Table 6.1, 2nd-order upwind), CFL ~ 2-3
+  rk3,  ///< 3-stage SSP (Shu–Osher), CFL ~ 1
+  lusgs,  ///< implicit: matrix-free LU-SGS (Jameson & Yoon 1987; Luo, Baum & Löhner 1998), CFL ~ 10-100
+};
+
+struct SteadySettings {
+  TimeScheme scheme = TimeScheme::rk5;
+  double cfl = 2.0;                  ///< local time step dt_i = cfl V_i / lambda_i [-]
+  double smoothing = 0.0;            ///< implicit residual smoothing coefficient epsilon (0: off; ~0.5 allows ~2x CFL)
+  int smoothing_sweeps = 2;          ///< Jacobi sweeps of the smoothing
+  int max_iterations = 20000;
+  double residual_drop = 1e-8;       ///< stop when L2(R_rho / V) / (its first value) falls below
+  double freeze_limiter_drop = 1e-4; ///< freeze the limiter once the drop is below (0: never)
+  double lusgs_omega = 1.5;          ///< LU-SGS: factor on the spectral radius in the implicit operator (>= 1: more diagonal dominance)
+};
+
+/// A non-physical state (negative density or pressure, NaN): where and when.
+class DivergenceError : public std::runtime_error {
+ public:
+  DivergenceError(const std::string& what, int iteration, int node)
+      : std::runtime_error(what), iteration(iteration), node(node) {}
+  int iteration, node;
+};
+
+/// The state file could not be read or does not fit the mesh.
+class CheckpointError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+struct IterationReport {
+  int iteration = 0;      ///< 1-based count of iterations done
+  double rho_l2 = 0;      ///< sqrt(mean_i (R_rho,i / V_i)^2) at the start of the iteration
+  double drop = 1;        ///< rho_l2 / rho_l2 of iteration 1
+  bool limiter_frozen = false;
+};
+
+class SteadySolver {
+ public:
+  SteadySolver(const Level& level, const FreeStream& inf, const ResidualOptions& residual, const SteadySettings& settings);
+
+  void initialise_free_stream();
+  std::span<Conserved> state() { return w_; }
+  std::span<const Conserved> state() const { return w_; }
+  const Level& level() const { return *level_; }
+  const FreeStream& free_stream() const { return inf_; }
+  const ResidualOptions& residual_options() const { return ropt_; }
+  Workspace& workspace() { return ws_; }
+
+  /// One multistage iteration. On a non-physical state throws DivergenceError and puts the
+  /// state back to where the iteration started (the last good state).
+  IterationReport iterate();
+  int iteration() const { return iteration_; }
+  double first_residual() const { return first_; }
+  double last_drop() const { return last_drop_; }
+  bool converged() const { return iteration_ > 0 && last_drop_ <= settings_.residual_drop; }
+
+  /// Binary checkpoint: iteration, first residual, limiter state and the conservative state, so
+  /// a restart continues exactly (bit for bit) where the run stopped.
+  void write_checkpoint(const std::filesystem::path& file) const;
+  void read_checkpoint(const std::filesystem::path& file);
+
+ private:
+  void update_stage(double alpha, std::span<const Conserved> w0);
+  void lusgs_update();
+  void smooth();
+  void apply_symmetry();
+  void check_state(int stage) const;
+
+  const Level* level_;
+  FreeStream inf_;
+  ResidualOptions ropt_;
+  SteadySettings settings_;
+  Workspace ws_;
+  std::vector<Conserved> w_, w0_, r_, rs_, tmp_;
+  std::vector<double> lambda_, edge_lambda_, diag_;
+  std::vector<int> sym_vertices_;
+  int iteration_ = 0;
+  double first_ = 0, last_drop_ = 1;
+};
+
+}  // namespace cfd::solver

@@ -1,0 +1,33 @@
+// `aerobif cfd CASE.toml`: the steady Euler solver on its own (cfd/solver), on a mesh built from
+// the case's [cfd.mesh] table (Gmsh run as a program, never linked).
+//
+//   aerobif cfd models/cases/cfd-naca0012-m08.toml                  # -> runs/cfd-naca0012-m08/
+//   aerobif cfd models/cases/cfd-naca0012-m05.toml --set cfd.flow.alpha_deg=2 --out run
+//   aerobif cfd models/cases/cfd-naca0012-m08.toml --out run --restart   # continue run/checkpoint.bin
+//
+// Writes DIR/history.csv (one row per iteration, flushed as it goes), DIR/forces.json (CL, CD,
+// CM, iterations, residual_drop, converged, span loading per layer), DIR/surface_cp.csv (Cp per
+// wall node), DIR/solution.vtu (ParaView: density, velocity, pressure, Mach, Cp), DIR/case.toml
+// (the case as resolved, --set applied) and DIR/checkpoint.bin (every solver.checkpoint_every
+// iterations and at the end; only good states). Exit codes: 0 converged, 2 bad input (one line
+// FILE: KEY: reason), 3 stopped early (max_iterations without the residual drop, divergence with
+// the last good checkpoint kept, or Ctrl-C), 1 internal error.
+#pragma once
+#include <string>
+#include <vector>
+
+namespace aerobif {
+
+struct CfdOptions {
+  std::string case_file;
+  std::string out_dir;           ///< "" = runs/<case name>
+  std::vector<std::string> set;  ///< --set cfd.KEY=VALUE (dotted keys of the case file)
+  bool quiet = false;
+  bool restart = false;          ///< start from DIR/checkpoint.bin
+  std::vector<std::string> argv;
+};
+
+/// Runs the command; returns the exit code (InputError propagates to main, exit 2).
+int run_cfd(const CfdOptions& options);
+
+}  // namespace aerobif
