@@ -25,3 +25,7 @@ function(cfd_link_solver_tests)
   endif()
 endfunction()
 cmake_language(DEFER DIRECTORY ${PROJECT_SOURCE_DIR} CALL cfd_link_solver_tests)
+
+add_executable(cfd_solver_bench examples/solver_bench.cpp)
+target_link_libraries(cfd_solver_bench PRIVATE cfd_solver)
+set_target_properties(cfd_solver_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/examples)

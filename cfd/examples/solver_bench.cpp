@@ -1,0 +1,62 @@
+// Cost of one steady Euler residual evaluation (1 core): ns per node and per edge on the CI
+// NACA 0012 slab and on the AR 6 wing of the mesh example, for the second-order residual with
+// the limiter computed, with it frozen, and first order; and one LU-SGS iteration.
+//   build-cfd/cfd/examples/cfd_solver_bench [repeats]
+#include <fmt/core.h>
+
+#include <chrono>
+#include <cstdlib>
+
+#include "cfd/mesh/wing_mesh.hpp"
+#include "cfd/solver/steady.hpp"
+
+using namespace cfd;
+
+namespace {
+double now() { return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count(); }
+
+void bench(const char* name, const mesh::EdgeMesh& m, int repeats) {
+  const solver::Level level(m);
+  const solver::FreeStream inf{.mach = 0.8, .alpha_deg = 1.25};
+  // A developed flow (shock, limiter active) rather than the free stream.
+  solver::SteadySolver s(level, inf, {}, {.scheme = solver::TimeScheme::lusgs, .cfl = 20, .lusgs_omega = 1.1});
+  s.initialise_free_stream();
+  for (int k = 0; k < 100; ++k) s.iterate();
+  std::vector<solver::Conserved> r(m.n_nodes());
+  const double n = m.n_nodes(), e = double(m.edges().size());
+  fmt::print("{}: {} nodes, {} edges\n", name, m.n_nodes(), m.edges().size());
+  auto time = [&](const char* what, solver::ResidualOptions ro, bool frozen) {
+    solver::Workspace ws;
+    solver::compute_residual(level, s.state(), inf, ro, ws, r);
+    ws.limiter_frozen = frozen;
+    const double t0 = now();
+    for (int k = 0; k < repeats; ++k) solver::compute_residual(level, s.state(), inf, ro, ws, r);
+    const double t = (now() - t0) / repeats;
+    fmt::print("  residual, {:<34} {:7.3f} ms  {:6.0f} ns/node  {:6.0f} ns/edge\n", what, 1e3 * t, 1e9 * t / n, 1e9 * t / e);
+  };
+  time("2nd order, limiter computed", {}, false);
+  time("2nd order, limiter frozen", {}, true);
+  time("2nd order, no limiter", {.limiter = solver::Limiter::none}, false);
+  time("1st order", {.order = 1}, false);
+  const double t0 = now();
+  for (int k = 0; k < repeats; ++k) s.iterate();
+  const double t = (now() - t0) / repeats;
+  fmt::print("  LU-SGS iteration (residual + sweeps)  {:7.3f} ms  {:6.0f} ns/node  {:6.0f} ns/edge\n", 1e3 * t, 1e9 * t / n,
+             1e9 * t / e);
+}
+}  // namespace
+
+int main(int argc, char** argv) {
+  const int repeats = argc > 1 ? std::atoi(argv[1]) : 50;
+  mesh::SlabSettings slab;
+  slab.layer.o_grid = {.n_normal = 24, .first_height = 2e-3, .growth = 1.15};
+  slab.layer.far_field_radius = 25;
+  bench("NACA 0012 slab (CI)", mesh::build_slab_mesh(mesh::naca4("0012", 192), slab).mesh, repeats);
+  mesh::WingMeshSettings wing;
+  wing.layer.o_grid = {.n_normal = 16, .first_height = 4e-3, .growth = 1.2};
+  wing.layer.far_field_radius = 20;
+  wing.n_wing_layers = 12;
+  wing.n_beyond_layers = 6;
+  bench("AR 6 wing", mesh::build_wing_mesh(mesh::naca4("0012", 96), mesh::Planform::rectangular(1.0, 3.0), wing).mesh,
+        repeats / 4 + 1);
+}
