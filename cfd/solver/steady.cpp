@@ -9,7 +9,7 @@
 namespace cfd::solver {
 
 namespace {
-constexpr char kMagic[] = "aerobif-cfd-checkpoint-1";
+constexpr char kMagic[] = "aerobif-cfd-checkpoint-2";
 }
 
 SteadySolver::SteadySolver(const Level& level, const FreeStream& inf, const ResidualOptions& residual,
@@ -27,6 +27,7 @@ SteadySolver::SteadySolver(const Level& level, const FreeStream& inf, const Resi
 void SteadySolver::initialise_free_stream() {
   std::fill(w_.begin(), w_.end(), inf_.conserved());
   iteration_ = 0;
+  explicit_finish_ = false;
   first_ = 0;
   last_drop_ = 1;
   ws_.limiter_frozen = ws_.phi_valid = false;
@@ -78,11 +79,10 @@ void SteadySolver::check_state(int stage) const {
 }
 
 void SteadySolver::update_stage(double alpha, std::span<const Conserved> w0) {
-  const auto& m = *level_->mesh;
   const std::vector<Conserved>& r = settings_.smoothing > 0 ? rs_ : r_;
+  const double cfl = explicit_finish_ ? settings_.explicit_cfl : settings_.cfl;
   for (int i = level_->node_begin; i < level_->node_end; ++i) {
-    const double f = alpha * settings_.cfl / lambda_[i];  // dt_i / V_i
-    (void)m;
+    const double f = alpha * cfl / lambda_[i];  // dt_i / V_i
     for (int k = 0; k < n_vars; ++k) w_[i][k] = w0[i][k] - f * r[i][k];
   }
 }
@@ -165,12 +165,12 @@ IterationReport SteadySolver::iterate() {
         rep.rho_l2 = std::sqrt(sum / std::max(1, level_->node_end - level_->node_begin));
       }
     };
-    if (settings_.scheme == TimeScheme::lusgs) {
+    if (settings_.scheme == TimeScheme::lusgs && !explicit_finish_) {
       stage_residual(0);
       lusgs_update();
       apply_symmetry();
       check_state(0);
-    } else if (settings_.scheme == TimeScheme::rk5) {
+    } else if (settings_.scheme == TimeScheme::rk5 || explicit_finish_) {
       static constexpr double alpha[5] = {0.0695, 0.1602, 0.2898, 0.5060, 1.0};
       for (int s = 0; s < 5; ++s) {
         stage_residual(s);
@@ -203,6 +203,8 @@ IterationReport SteadySolver::iterate() {
   if (settings_.freeze_limiter_drop > 0 && rep.drop < settings_.freeze_limiter_drop && ws_.phi_valid)
     ws_.limiter_frozen = true;
   rep.limiter_frozen = ws_.limiter_frozen;
+  if (settings_.scheme == TimeScheme::lusgs && settings_.explicit_finish_drop > 0 && rep.drop < settings_.explicit_finish_drop)
+    explicit_finish_ = true;
   return rep;
 }
 
@@ -211,7 +213,8 @@ void SteadySolver::write_checkpoint(const std::filesystem::path& file) const {
   {
     std::ofstream out(tmp, std::ios::binary);
     if (!out) throw CheckpointError(fmt::format("cfd solver: {}: cannot write the checkpoint", file.string()));
-    const std::int64_t head[5] = {std::int64_t(w_.size()), iteration_, ws_.limiter_frozen, ws_.phi_valid, n_vars};
+    const std::int64_t head[6] = {std::int64_t(w_.size()), iteration_, ws_.limiter_frozen, ws_.phi_valid, n_vars,
+                                  explicit_finish_};
     const double values[4] = {first_, last_drop_, inf_.mach, inf_.alpha_deg};
     out.write(kMagic, sizeof kMagic);
     out.write(reinterpret_cast<const char*>(head), sizeof head);
@@ -230,7 +233,7 @@ void SteadySolver::read_checkpoint(const std::filesystem::path& file) {
   in.read(magic, sizeof magic);
   if (!in || std::memcmp(magic, kMagic, sizeof kMagic) != 0)
     throw CheckpointError(fmt::format("{}: not an aerobif cfd checkpoint", file.string()));
-  std::int64_t head[5];
+  std::int64_t head[6];
   double values[4];
   in.read(reinterpret_cast<char*>(head), sizeof head);
   in.read(reinterpret_cast<char*>(values), sizeof values);
@@ -248,6 +251,7 @@ void SteadySolver::read_checkpoint(const std::filesystem::path& file) {
   iteration_ = int(head[1]);
   ws_.limiter_frozen = head[2] != 0;
   ws_.phi_valid = head[3] != 0;
+  explicit_finish_ = head[5] != 0;
   first_ = values[0];
   last_drop_ = values[1];
 }

@@ -31,6 +31,11 @@ struct SteadySettings {
   double residual_drop = 1e-8;       ///< stop when L2(R_rho / V) / (its first value) falls below
   double freeze_limiter_drop = 1e-4; ///< freeze the limiter once the drop is below (0: never)
   double lusgs_omega = 1.5;          ///< LU-SGS: factor on the spectral radius in the implicit operator (>= 1: more diagonal dominance)
+  /// LU-SGS: below this drop go on with rk5 at explicit_cfl (0: never). On the transonic NACA 0012
+  /// LU-SGS stalls near 2e-6 (a mode at the shock's upper end, odd between the slab's layers, that
+  /// its Gauss–Seidel sweeps in layer order do not damp); the explicit stages take it on to 1e-8.
+  double explicit_finish_drop = 0.0;
+  double explicit_cfl = 2.0;
 };
 
 /// A non-physical state (negative density or pressure, NaN): where and when.
@@ -73,6 +78,7 @@ class SteadySolver {
   double first_residual() const { return first_; }
   double last_drop() const { return last_drop_; }
   bool converged() const { return iteration_ > 0 && last_drop_ <= settings_.residual_drop; }
+  bool explicit_finish() const { return explicit_finish_; }
 
   /// Binary checkpoint: iteration, first residual, limiter state and the conservative state, so
   /// a restart continues exactly (bit for bit) where the run stopped.
@@ -94,6 +100,7 @@ class SteadySolver {
   std::vector<Conserved> w_, w0_, r_, rs_, tmp_;
   std::vector<double> lambda_, edge_lambda_, diag_;
   std::vector<int> sym_vertices_;
+  bool explicit_finish_ = false;  ///< switched from LU-SGS to rk5 (sticky; in the checkpoint)
   int iteration_ = 0;
   double first_ = 0, last_drop_ = 1;
 };

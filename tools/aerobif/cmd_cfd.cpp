@@ -237,7 +237,7 @@ CfdCase read_case(const std::string& path, const toml::table& root) {
   // ---- solver ----
   const Table s = sub("solver");
   s.only({"scheme", "cfl", "order", "limiter", "limiter_k", "freeze_limiter_drop", "entropy_fix", "smoothing",
-          "lusgs_omega", "max_iterations", "residual_drop", "checkpoint_every", "print_every"});
+          "lusgs_omega", "explicit_finish_drop", "explicit_cfl", "max_iterations", "residual_drop", "checkpoint_every", "print_every"});
   const std::string scheme = s.string("scheme", "lusgs");
   if (scheme == "lusgs") c.steady.scheme = cs::TimeScheme::lusgs;
   else if (scheme == "rk5") c.steady.scheme = cs::TimeScheme::rk5;
@@ -260,6 +260,12 @@ CfdCase read_case(const std::string& path, const toml::table& root) {
   if (c.steady.smoothing < 0) s.fail("smoothing", "must be >= 0 (0: off)");
   c.steady.lusgs_omega = s.number("lusgs_omega", 1.5);
   if (c.steady.lusgs_omega < 1) s.fail("lusgs_omega", "must be >= 1");
+  c.steady.explicit_finish_drop = s.number("explicit_finish_drop", 0);
+  if (c.steady.explicit_finish_drop < 0 || c.steady.explicit_finish_drop >= 1)
+    s.fail("explicit_finish_drop", "must be in [0, 1) (0: LU-SGS to the end)");
+  if (c.steady.explicit_finish_drop > 0 && c.steady.scheme != cs::TimeScheme::lusgs)
+    s.fail("explicit_finish_drop", "only for scheme = \"lusgs\"");
+  c.steady.explicit_cfl = s.positive("explicit_cfl", 2.0);
   c.steady.max_iterations = int(s.integer("max_iterations", 20000, 1, 100'000'000));
   c.steady.residual_drop = s.positive("residual_drop", 1e-8);
   if (c.steady.residual_drop >= 1) s.fail("residual_drop", "must be < 1 (a drop of the density residual from its first value)");
