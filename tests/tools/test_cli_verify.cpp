@@ -496,3 +496,39 @@ range     = [-0.5, 1.5]
     CHECK(out["text"].get<std::string>().find("near the stable LCO of branch 2") != std::string::npos);
   }
 }
+
+TEST_CASE("verify an unstable cycle whose outside start stops early after leaving it: still confirmed") {
+  // The Bautin cycles (unstable r² = (1 − √0.6)/2, r = 0.336 at mu = −0.1) with a third state whose
+  // equation is undefined beyond r = 0.8: the outside start, heading for the large cycle (r = 0.942),
+  // fails at r = 0.8, by then far outside the unstable one.
+  Scratch s("verify-cliff-cycle");
+  s.write("bautin.toml", R"(
+[model]
+states = ["x", "y", "z"]
+[model.parameters]
+mu = -0.5
+[model.equations]
+x = "x*(mu + (x^2 + y^2) - (x^2 + y^2)^2) - y"
+y = "y*(mu + (x^2 + y^2) - (x^2 + y^2)^2) + x"
+z = "-z + sqrt(0.64 - x^2 - y^2) - 0.8"
+[continuation]
+parameter = "mu"
+range     = [-0.5, 0.5]
+at        = [-0.1]
+[continuation.periodic]
+range = [-0.5, 0.2]
+)");
+  REQUIRE(s.run("diagram bautin.toml --out run --quiet --no-plot").code != 2);
+  const json diagram = json::parse(clitest::slurp(s.dir / "run/diagram.json"));
+  const std::string unstable = find_label(diagram, "periodic", "UZ", false, -0.1);
+  REQUIRE(!unstable.empty());
+  const auto r = s.run("verify run/" + unstable + " --quiet --no-plot");
+  CAPTURE(r.err);
+  CHECK(r.code == 3);  // an integration failed: data kept
+  CHECK(r.err.find("outside run: integration stopped early") != std::string::npos);
+  const json v = json::parse(clitest::slurp(s.dir / "run" / ("verify-" + unstable) / "verify.json"));
+  CHECK(v["runs"][0]["outcome"]["direction"] == "inwards");
+  CHECK(v["runs"][1]["outcome"]["direction"] == "outwards");
+  CHECK(v["verdict"]["result"] == "confirmed");
+  CHECK(v["verdict"]["text"].get<std::string>().find("stopped early, after leaving the orbit") != std::string::npos);
+}

@@ -1512,9 +1512,12 @@ int run_verify(const VerifyOptions& opt) {
     auto side = [&](const Outcome& o, const RunOutput& r) -> std::string {
       if (o.kind == "equilibrium" || o.kind == "other_equilibrium") return "inwards";
       if (r.escaped) return "outwards";
-      if (o.kind == "failed") return "unknown";
-      const double a = r.settled[static_cast<std::size_t>(mi)].max - r.settled[static_cast<std::size_t>(mi)].min;
+      const bool have = static_cast<std::size_t>(mi) < r.settled.size();
+      const double a = have ? r.settled[static_cast<std::size_t>(mi)].max - r.settled[static_cast<std::size_t>(mi)].min : kNaN;
       const double d = rel_diff(a, a_orb);
+      // An integration that stopped early (the HGW's large motions past stall need many small
+      // steps) has still answered the question if it had left the orbit's neighbourhood by then.
+      if (o.kind == "failed") return std::isfinite(d) && d > 10 * opt.epsilon ? (a < a_orb ? "inwards" : "outwards") : "unknown";
       if (o.kind == "periodic" && d <= std::max(opt.tolerance, 0.1 * opt.epsilon)) return "stays";
       // Not settled but still within 10 offsets of the orbit: quasi-periodic motion on a torus
       // near it (past an NS point) or a departure too slow for the run.
@@ -1527,7 +1530,7 @@ int run_verify(const VerifyOptions& opt) {
       jruns[k]["outcome"]["direction"] = sides.back();
     }
     doc["runs"] = jruns;
-    if (runs.size() < 2 || runs[0].failed() || runs[1].failed()) {
+    if (runs.size() < 2 || sides[0] == "unknown" || sides[1] == "unknown") {
       verdict = "incomplete";
       verdict_text = "a run did not finish";
     } else {
@@ -1546,6 +1549,9 @@ int run_verify(const VerifyOptions& opt) {
                                                              in_leaves ? "outside" : "inside",
                                                              sides[in_leaves ? 1 : 0] == "stays" ? "returns to it"
                                                                                                  : "stays near it without settling");
+        for (std::size_t k = 0; k < runs.size(); ++k)
+          if (runs[k].failed())
+            verdict_text += fmt::format("; the {} run's integration stopped early, after leaving the orbit", runs[k].setup.name);
         const bool back = outcomes[0].kind == "equilibrium" || outcomes[0].kind == "decays";
         if (back && outcomes[1].kind == "periodic" && sides[1] == "outwards") {
           verdict_text += fmt::format("; hysteresis: the equilibrium and a larger cycle (peak-to-peak {} {:.6g}) coexist at {} "
@@ -1646,9 +1652,12 @@ int run_verify(const VerifyOptions& opt) {
       lines.push_back("  growth rate: too few peaks in the linear regime");
     lines.push_back(fmt::format("  end: {}", outcomes[0].text));
   }
-  if (!complete && verdict != "incomplete") {
+  // An unstable orbit is confirmed by both starts leaving it, which a run stopped early after it
+  // had left shows as well; any other verdict needs every run to its end.
+  const bool answered_early = mode == Mode::orbit_unstable && verdict == "confirmed" && runs.size() == setups.size();
+  if (!complete && verdict != "incomplete" && !answered_early) {
     verdict = "incomplete";
-    verdict_text = "interrupted";
+    verdict_text = g_interrupted ? "interrupted" : "a run did not finish";
   }
   doc["verdict"] = {{"result", verdict}, {"text", verdict_text}};
   doc["phase"] = phase_states(c, ref_p2p);
