@@ -32,8 +32,8 @@ struct SteadySettings {
   double freeze_limiter_drop = 1e-4; ///< freeze the limiter once the drop is below (0: never)
   double lusgs_omega = 1.5;          ///< LU-SGS: factor on the spectral radius in the implicit operator (>= 1: more diagonal dominance)
   /// LU-SGS: below this drop go on with rk5 at explicit_cfl (0: never). On the transonic NACA 0012
-  /// LU-SGS stalls near 2e-6 (a mode at the shock's upper end, odd between the slab's layers, that
-  /// its Gauss–Seidel sweeps in layer order do not damp); the explicit stages take it on to 1e-8.
+  /// LU-SGS stalls between 1e-6 and 1e-5 (largest residual at the shock's upper end, odd between
+  /// the slab's layers); rk5 from there reaches 1e-7 but then oscillates too (measured, not cured).
   double explicit_finish_drop = 0.0;
   double explicit_cfl = 2.0;
 };

@@ -158,6 +158,19 @@ TEST_CASE("cfd-solver: NACA 0012 at M 0.5 and 1.25 deg on the coarse slab" * doc
   CHECK(std::abs(r.forces.CD) < 0.01);
 }
 
+TEST_CASE("cfd-solver: NACA 0012 at M 0.8 and 1.25 deg on the coarse slab has a lifting transonic solution" *
+          doctest::test_suite("cfd-solver")) {
+  // Quick check on 96 x 12 cells; the CI-size bands of targets.md are the long test below.
+  const Run r = solve(coarse_slab().mesh, {.mach = 0.8, .alpha_deg = 1.25}, lusgs(2000, 1e-4));
+  MESSAGE(fmt::format("{} iterations ({:.1f} s) to a drop of {:.2e}: CL = {:.4f}, CD = {:.5f}, CM = {:.5f}",
+                      r.iterations, r.seconds, r.drop, r.forces.CL, r.forces.CD, r.forces.CM));
+  CHECK(r.drop <= 1e-4);
+  CHECK(r.forces.CL > 0.25);
+  CHECK(r.forces.CL < 0.40);
+  CHECK(r.forces.CD > 0.012);
+  CHECK(r.forces.CD < 0.035);
+}
+
 TEST_CASE("cfd-solver: a stopped and restarted run ends where an uninterrupted one ends" *
           doctest::test_suite("cfd-solver")) {
   const mesh::EdgeMesh& m = coarse_slab().mesh;
