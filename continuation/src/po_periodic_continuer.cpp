@@ -334,7 +334,16 @@ void PeriodicContinuer::handle_events(const Candidate& c0, const Candidate& c1, 
         if (brackets && !(type == PointType::BP && lpc)) {
           auto [at, br, ok] = locate(tau, f0, f1);
           found.push_back({type, at, br, ok, track, ""});
+        } else if (!brackets && c1.s > 4.0 * s_.ds_min) {
+          // The count changed but no multiplier of the crossing's class changes side over the
+          // step (a complex pair met on the real axis and split within it, say): a shorter step
+          // separates the two events. The HGW Fig. 7b branch lost a PD this way.
+          shorter_step_ = true;
+          return;
         }
+      } else if (c1.s > 4.0 * s_.ds_min) {
+        shorter_step_ = true;
+        return;
       }
     }
   }
@@ -427,6 +436,11 @@ bool PeriodicContinuer::advance() {
       const auto t1 = std::chrono::steady_clock::now();
       handle_events(cur_, *cand, reference_, leaves);
       tm.locate += since(t1);
+      if (shorter_step_) {
+        shorter_step_ = false;
+        ds_ *= 0.5;
+        continue;
+      }
     } else {
       leaves = cand->orbit.p > s_.p_max || cand->orbit.p < s_.p_min;
       if (leaves) {

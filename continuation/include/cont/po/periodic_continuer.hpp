@@ -88,6 +88,7 @@ class PeriodicContinuer {
   int steps_ = 0;
   int first_step_tries_ = 0;
   double max_amplitude_ = 0.0;  ///< largest orbit amplitude seen on the branch
+  bool shorter_step_ = false;    ///< set by handle_events: the step hides what changed; halve it
   std::vector<Vec> signatures_;  ///< signature() of every accepted point (row order)
   /// Row k of the old step k -> k + 1 that `sig` lies on, moving the same way; −1 if none.
   int earlier_segment_through(const Vec& sig) const;
