@@ -70,8 +70,9 @@ std::vector<cont::po::PeriodicBranch> run_lco_branches(const ModelInstance& mode
   std::vector<cont::po::PeriodicBranch> out;
   const cont::po::PeriodicSettings ps = periodic_settings(spec);
   cont::po::PeriodicProblem prob(model.system, model.params, free, ps.ncol);
-  // Work: the Hopf seeds, then the period-doubled branch at every PD found (two doublings deep:
-  // a cascade is reported, not followed to chaos).
+  // Work: the Hopf seeds, then the period-doubled branch at every PD of their branches. PDs of the
+  // doubled branches are reported, not followed (a cascade, as in Fig. 7b past 19 m/s, multiplies
+  // the branches toward chaos): `--from RUN_DIR/PDk` continues from one of them.
   struct Work {
     std::optional<HopfSeed> hopf;
     cont::po::Orbit pd_orbit;
@@ -95,7 +96,7 @@ std::vector<cont::po::PeriodicBranch> run_lco_branches(const ModelInstance& mode
     out.push_back(follow(run, observer));
     if (observer.on_branch_done) observer.on_branch_done(out.back());
     if (observer.interrupted && observer.interrupted()) break;
-    if (w.depth < 2)
+    if (w.depth < 1)
       for (const auto& sp : out.back().special)
         if (sp.type == cont::PointType::PD) work.push_back({std::nullopt, sp.point.orbit, sp.label, w.depth + 1});
   }
@@ -139,7 +140,17 @@ std::vector<cont::po::PeriodicBranch> run_lco_from_orbit(const ModelInstance& mo
     cont::po::PeriodicContinuer run(prob, ps, labels, st, id++);
     out.push_back(follow(run, observer));
     if (observer.on_branch_done) observer.on_branch_done(out.back());
-    if (observer.interrupted && observer.interrupted()) break;
+    if (observer.interrupted && observer.interrupted()) return out;
+  }
+  // From a PD label also the period-doubled branch (how a cascade is followed one level further).
+  if (type == cont::PointType::PD) {
+    try {
+      cont::po::PeriodicContinuer run(prob, ps, labels, cont::po::start_from_period_doubling(prob, orbit, label), id++);
+      out.push_back(follow(run, observer));
+      if (observer.on_branch_done) observer.on_branch_done(out.back());
+    } catch (const std::runtime_error&) {
+      // no multiplier near −1 at the saved orbit: nothing to switch onto
+    }
   }
   return out;
 }
