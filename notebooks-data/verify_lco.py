@@ -4,7 +4,9 @@
 One row per verification: which diagram and point, how it was started (on the stored orbit, inside and
 outside an unstable orbit, or from the perturbed equilibrium at a parameter value), the branch's and the
 simulation's period, the largest relative difference over all peak-to-peak amplitudes, and the verdict.
-Usage: verify_lco.py [RUN_DIR ...] [--out CSV]   (default: runs-verify/hgw-fig7b-uz, -s1, fig10-ar33-uz, -ar40-uz)
+Usage: verify_lco.py [RUN_DIR[:CAMPAIGN] ...] [--out CSV]
+(default: runs-verify/hgw-fig7b-uz, fig10-ar33-uz, fig10-ar40-uz). CAMPAIGN names the run in the
+`campaign` column (default: the date of the verify.json files).
 """
 import argparse
 import csv
@@ -13,11 +15,10 @@ import pathlib
 
 FT = 3.280839895  # ft per m: the paper's speeds are in ft/s
 
-DEFAULT_RUNS = ["runs-verify/hgw-fig7b-uz", "runs-verify/hgw-fig7b-s1",
-                "runs-verify/hgw-fig10-ar33-uz", "runs-verify/hgw-fig10-ar40-uz"]
+DEFAULT_RUNS = ["runs-verify/hgw-fig7b-uz", "runs-verify/hgw-fig10-ar33-uz", "runs-verify/hgw-fig10-ar40-uz"]
 
 
-def row(run_dir: pathlib.Path, f: pathlib.Path) -> dict:
+def row(run_dir: pathlib.Path, f: pathlib.Path, campaign: str) -> dict:
     v = json.loads(f.read_text())
     bv = v.get("branch_values") or {}
     rd = v.get("relative_difference") or {}
@@ -25,7 +26,11 @@ def row(run_dir: pathlib.Path, f: pathlib.Path) -> dict:
     runs = v.get("runs") or []
     t_end = max((r.get("integration", {}).get("t_reached") or 0.0) for r in runs) if runs else None
     wall = sum((r.get("integration", {}).get("wall_time_s") or 0.0) for r in runs) if runs else None
+    if not campaign:
+        import datetime
+        campaign = datetime.date.fromtimestamp(f.stat().st_mtime).isoformat()
     return {
+        "campaign": campaign,
         "diagram": run_dir.name,
         "point": v.get("label") or f"branch {v.get('branch')}",
         "start": v.get("mode"),
@@ -51,10 +56,11 @@ def main() -> None:
     a = ap.parse_args()
     rows = []
     for r in a.runs:
-        d = pathlib.Path(r)
+        path, _, campaign = r.partition(":")
+        d = pathlib.Path(path)
         for f in sorted(d.glob("verify-*/verify.json")):
-            rows.append(row(d, f))
-    rows.sort(key=lambda x: (x["diagram"], x["start"] or "", x["V_m_s"] or 0))
+            rows.append(row(d, f, campaign))
+    rows.sort(key=lambda x: (x["campaign"], x["diagram"], x["start"] or "", x["V_m_s"] or 0))
     with open(a.out, "w", newline="") as fh:
         w = csv.DictWriter(fh, fieldnames=list(rows[0].keys()))
         w.writeheader()
