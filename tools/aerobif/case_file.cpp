@@ -9,6 +9,7 @@
 #include <toml++/toml.h>
 
 #include "aerobif/input_error.hpp"
+#include "aerobif/toml_set.hpp"
 
 namespace aerobif {
 namespace {
@@ -79,17 +80,6 @@ class Reader {
   std::string file_;
 };
 
-/// Parses VALUE of --set in TOML syntax; a bare word that is not TOML is taken as a string.
-toml::table parse_value(const std::string& value) {
-  try {
-    return toml::parse("v = " + value);
-  } catch (const toml::parse_error&) {
-    toml::table t;
-    t.insert("v", value);
-    return t;
-  }
-}
-
 void apply_override(toml::table& root, const std::string& text, CaseSpec& spec) {
   const auto eq = text.find('=');
   if (eq == std::string::npos || eq == 0)
@@ -112,18 +102,7 @@ void apply_override(toml::table& root, const std::string& text, CaseSpec& spec) 
     std::stringstream ss(name);
     for (std::string part; std::getline(ss, part, '.');) path.push_back(part);
   }
-  toml::table* t = &root;
-  for (std::size_t i = 0; i + 1 < path.size(); ++i) {
-    toml::node* child = t->get(path[i]);
-    if (!child) {
-      t->insert(path[i], toml::table{});
-      child = t->get(path[i]);
-    }
-    if (!child->is_table()) throw InputError("--set", name, "is not inside a table");
-    t = child->as_table();
-  }
-  toml::table v = parse_value(value);
-  t->insert_or_assign(path.back(), *v.get("v"));
+  assign_dotted_key(root, path, name, value);
 }
 
 ModelSpec read_model(const Reader& r, const toml::table& root) {

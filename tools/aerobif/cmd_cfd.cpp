@@ -18,6 +18,7 @@
 
 #include "aerobif/input_error.hpp"
 #include "aerobif/output_files.hpp"
+#include "aerobif/toml_set.hpp"
 #include "aerobif/version.hpp"
 #include "cfd/mesh/wing_mesh.hpp"
 #include "cfd/solver/forces.hpp"
@@ -108,16 +109,6 @@ struct CfdCase {
   int checkpoint_every = 500, print_every = 100;
 };
 
-toml::table parse_value(const std::string& value) {
-  try {
-    return toml::parse("v = " + value);
-  } catch (const toml::parse_error&) {
-    toml::table t;
-    t.insert("v", value);
-    return t;
-  }
-}
-
 void apply_set(toml::table& root, const std::string& text) {
   const auto eq = text.find('=');
   if (eq == std::string::npos || eq == 0) throw InputError("--set", text, "expected KEY=VALUE");
@@ -128,18 +119,7 @@ void apply_set(toml::table& root, const std::string& text) {
   for (std::string part; std::getline(ss, part, '.');) path.push_back(part);
   if (path.size() < 2 || path[0] != "cfd")
     throw InputError("--set", name, "expected a dotted key of the [cfd] table, e.g. cfd.flow.mach");
-  toml::table* t = &root;
-  for (std::size_t i = 0; i + 1 < path.size(); ++i) {
-    toml::node* child = t->get(path[i]);
-    if (!child) {
-      t->insert(path[i], toml::table{});
-      child = t->get(path[i]);
-    }
-    if (!child->is_table()) throw InputError("--set", name, "is not inside a table");
-    t = child->as_table();
-  }
-  toml::table v = parse_value(text.substr(eq + 1));
-  t->insert_or_assign(path.back(), *v.get("v"));
+  assign_dotted_key(root, path, name, text.substr(eq + 1));
 }
 
 CfdCase read_case(const std::string& path, const toml::table& root) {
