@@ -14,6 +14,29 @@ using namespace cont;
 using namespace cont::po;
 
 namespace {
+/// A start on the circle (x, y) = r(cos 2πt, sin 2πt) in the first two of n states (the rest 0),
+/// period T at p = 0, stepping towards increasing p.
+PeriodicStart circle_start(int n, const PeriodicSettings& ps, double r, double T) {
+  PeriodicStart st;
+  st.orbit.mesh = uniform_mesh(ps.ntst);
+  st.orbit.m = ps.ncol;
+  st.orbit.U = Mat::Zero(n, ps.ntst * ps.ncol + 1);
+  for (int c = 0; c < st.orbit.nodes(); ++c) {
+    const double t = double(c) / (st.orbit.nodes() - 1);
+    st.orbit.U(0, c) = r * std::cos(2 * M_PI * t);
+    st.orbit.U(1, c) = r * std::sin(2 * M_PI * t);
+  }
+  st.orbit.T = T;
+  st.orbit.p = 0.0;
+  st.tangent = st.orbit;
+  st.tangent.U.setZero();
+  st.tangent.T = 0.0;
+  st.tangent.p = 1.0;
+  st.reference = st.orbit;
+  st.from = "start";
+  return st;
+}
+
 PeriodicBranch lco_from_first_hopf(std::shared_ptr<System> sys, Vec params, Vec guess, double lo,
                                    double hi, PeriodicSettings ps, Labeler& labels) {
   Settings s;
@@ -126,23 +149,7 @@ PeriodicBranch follow_unit_cycle(bool torus, Labeler& labels, bool loop = false)
   ps.p_min = 0.0;
   ps.p_max = 0.6;
   PeriodicProblem prob(sys, params, 0, ps.ncol);
-  PeriodicStart st;
-  st.orbit.mesh = uniform_mesh(ps.ntst);
-  st.orbit.m = ps.ncol;
-  st.orbit.U = Mat::Zero(4, ps.ntst * ps.ncol + 1);
-  for (int c = 0; c < st.orbit.nodes(); ++c) {
-    const double t = double(c) / (st.orbit.nodes() - 1);
-    st.orbit.U(0, c) = std::cos(2 * M_PI * t);
-    st.orbit.U(1, c) = std::sin(2 * M_PI * t);
-  }
-  st.orbit.T = 2 * M_PI / tc.omega;
-  st.orbit.p = 0.0;
-  st.tangent = st.orbit;
-  st.tangent.U.setZero();
-  st.tangent.T = 0.0;
-  st.tangent.p = 1.0;
-  st.reference = st.orbit;
-  st.from = "start";
+  PeriodicStart st = circle_start(4, ps, 1.0, 2 * M_PI / tc.omega);
   PeriodicContinuer run(prob, ps, labels, st, 1);
   while (run.advance()) {
   }
@@ -207,23 +214,7 @@ TEST_CASE("branch point of cycles at p = 0.3 found when a complex pair is alread
   ps.p_min = 0.0;
   ps.p_max = 0.6;
   PeriodicProblem prob(sys, params, 0, ps.ncol);
-  PeriodicStart st;
-  st.orbit.mesh = uniform_mesh(ps.ntst);
-  st.orbit.m = ps.ncol;
-  st.orbit.U = Mat::Zero(5, ps.ntst * ps.ncol + 1);
-  for (int c = 0; c < st.orbit.nodes(); ++c) {
-    const double t = double(c) / (st.orbit.nodes() - 1);
-    st.orbit.U(0, c) = std::cos(2 * M_PI * t);
-    st.orbit.U(1, c) = std::sin(2 * M_PI * t);
-  }
-  st.orbit.T = M_PI;
-  st.orbit.p = 0.0;
-  st.tangent = st.orbit;
-  st.tangent.U.setZero();
-  st.tangent.T = 0.0;
-  st.tangent.p = 1.0;
-  st.reference = st.orbit;
-  st.from = "start";
+  PeriodicStart st = circle_start(5, ps, 1.0, M_PI);
   Labeler labels;
   PeriodicContinuer run(prob, ps, labels, st, 1);
   while (run.advance()) {
@@ -388,24 +379,8 @@ TEST_CASE("a closed family of cycles is followed once round and stops where it r
   ps.p_max = 2.0;
   ps.max_points = 500;
   PeriodicProblem prob(sys, params, 0, ps.ncol);
-  PeriodicStart st;
-  st.orbit.mesh = uniform_mesh(ps.ntst);
-  st.orbit.m = ps.ncol;
-  st.orbit.U = Mat::Zero(2, ps.ntst * ps.ncol + 1);
-  const double r0 = std::sqrt(3.0);  // mu = 0 on the outer half
-  for (int c = 0; c < st.orbit.nodes(); ++c) {
-    const double t = double(c) / (st.orbit.nodes() - 1);
-    st.orbit.U(0, c) = r0 * std::cos(2 * M_PI * t);
-    st.orbit.U(1, c) = r0 * std::sin(2 * M_PI * t);
-  }
-  st.orbit.T = 2 * M_PI;
-  st.orbit.p = 0.0;
-  st.tangent = st.orbit;
-  st.tangent.U.setZero();
-  st.tangent.T = 0.0;
-  st.tangent.p = 1.0;
-  st.reference = st.orbit;
-  st.from = "start";
+  // mu = 0 on the outer half (r² = 3)
+  PeriodicStart st = circle_start(2, ps, std::sqrt(3.0), 2 * M_PI);
   Labeler labels;
   PeriodicContinuer run(prob, ps, labels, st, 1);
   while (run.advance()) {
