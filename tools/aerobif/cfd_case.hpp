@@ -1,0 +1,33 @@
+// The [cfd] table of a case file read into the mesh, flow and solver settings of cfd/ (mesh,
+// flow, solver, reference sub-tables; see models/cases/cfd-*.toml). Bad input is an InputError
+// naming the file, the dotted key and the reason.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "cfd/mesh/wing_mesh.hpp"
+#include "cfd/solver/forces.hpp"
+#include "cfd/solver/steady.hpp"
+
+namespace aerobif {
+
+struct CfdCase {
+  std::string name;
+  bool quasi_2d = true;
+  cfd::mesh::Section section;
+  cfd::mesh::SlabSettings slab;
+  cfd::mesh::WingMeshSettings wing;
+  std::vector<cfd::mesh::PlanformStation> stations;
+  cfd::solver::FreeStream inf;
+  cfd::solver::ResidualOptions residual;
+  cfd::solver::SteadySettings steady;
+  cfd::solver::ForceReference ref;
+  int checkpoint_every = 500, print_every = 100;
+};
+
+/// Parses the file, applies the --set assignments (cfd.KEY=VALUE) and reads [cfd]. If resolved is
+/// given it receives the case as resolved (TOML text, --set applied) for the run directory.
+CfdCase load_cfd_case(const std::string& path, const std::vector<std::string>& set, std::string* resolved = nullptr);
+
+}  // namespace aerobif
