@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "cfd/mesh/edge_mesh.hpp"
+#include "cfd/solver/halo.hpp"
 
 namespace cfd::solver {
 
@@ -38,7 +39,19 @@ struct Level {
   /// Node-to-edge adjacency (CSR): the edges of node i are adj_edge[adj_begin[i] .. adj_begin[i + 1]),
   /// with the other node in adj_node (the LU-SGS sweeps visit a node's neighbours in node order).
   std::vector<int> adj_begin, adj_edge, adj_node;
-  int node_begin = 0, node_end = 0;       ///< the nodes this level updates (an MPI rank's range later)
+  int node_begin = 0, node_end = 0;       ///< the nodes this level owns and updates (an MPI rank's layers)
+  /// The other ranks (nullptr: one rank, the whole mesh). With MPI the mesh is the rank's layers
+  /// plus two halo layers on each side that hold copies of the neighbours' nodes, so every owned
+  /// node's residual (gradients and limiter included) is computed exactly as on one rank.
+  const Halo* halo = nullptr;
+
+  /// Fills the halo nodes of w from their owners (no-op on one rank).
+  void exchange(std::span<Conserved> w) const {
+    if (halo) halo->exchange(w);
+  }
+  double sum(double x) const { return halo ? halo->sum(x) : x; }
+  double min(double x) const { return halo ? halo->min(x) : x; }
+  double max(double x) const { return halo ? halo->max(x) : x; }
 
   int n_nodes() const { return mesh->n_nodes(); }
 };

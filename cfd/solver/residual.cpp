@@ -92,14 +92,17 @@ void venkatakrishnan(const Level& level, const ResidualOptions& o, Workspace& ws
   const auto edges = m.edges();
   const auto x = m.coordinates();
   const int n = m.n_nodes();
-  Primitive lo = ws.q[0], hi = ws.q[0];
+  Primitive lo = ws.q[level.node_begin], hi = lo;
   for (int i = 0; i < n; ++i) {
     ws.dmin[i] = ws.dmax[i] = Primitive{0, 0, 0, 0, 0};
     ws.phi[i] = Primitive{1, 1, 1, 1, 1};
-    for (int k = 0; k < n_vars; ++k) lo[k] = std::min(lo[k], ws.q[i][k]), hi[k] = std::max(hi[k], ws.q[i][k]);
   }
+  // The range over the owned nodes, then over all ranks: epsilon is the same on every rank.
+  for (int i = level.node_begin; i < level.node_end; ++i)
+    for (int k = 0; k < n_vars; ++k) lo[k] = std::min(lo[k], ws.q[i][k]), hi[k] = std::max(hi[k], ws.q[i][k]);
   Primitive eps2;
-  for (int k = 0; k < n_vars; ++k) eps2[k] = std::pow(o.limiter_k * (hi[k] - lo[k]), 2) + 1e-300;
+  for (int k = 0; k < n_vars; ++k)
+    eps2[k] = std::pow(o.limiter_k * (level.max(hi[k]) - level.min(lo[k])), 2) + 1e-300;
   for (const mesh::Edge& e : edges) {
     const int a = e.n0, b = e.n1;
     for (int k = 0; k < n_vars; ++k) {

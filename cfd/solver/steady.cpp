@@ -21,7 +21,8 @@ SteadySolver::SteadySolver(const Level& level, const FreeStream& inf, const Resi
   w0_ = r_ = rs_ = tmp_ = w_;
   const auto bv = level.mesh->boundary_vertices();
   for (std::size_t v = 0; v < bv.size(); ++v)
-    if (level.vertex_kind[v] == BoundaryKind::symmetry) sym_vertices_.push_back(int(v));
+    if (level.vertex_kind[v] == BoundaryKind::symmetry && bv[v].node >= level.node_begin && bv[v].node < level.node_end)
+      sym_vertices_.push_back(int(v));
 }
 
 void SteadySolver::initialise_free_stream() {
@@ -40,6 +41,7 @@ void SteadySolver::smooth() {
   const auto edges = level_->mesh->edges();
   std::copy(r_.begin(), r_.end(), rs_.begin());
   for (int sweep = 0; sweep < settings_.smoothing_sweeps; ++sweep) {
+    level_->exchange(rs_);
     for (auto& t : tmp_) t = Conserved{0, 0, 0, 0, 0};
     for (const mesh::Edge& e : edges)
       for (int k = 0; k < n_vars; ++k) tmp_[e.n0][k] += rs_[e.n1][k], tmp_[e.n1][k] += rs_[e.n0][k];
@@ -64,18 +66,24 @@ void SteadySolver::apply_symmetry() {
 }
 
 void SteadySolver::check_state(int stage) const {
-  for (int i = level_->node_begin; i < level_->node_end; ++i) {
+  int bad = -1;
+  for (int i = level_->node_begin; i < level_->node_end && bad < 0; ++i) {
     const Conserved& w = w_[i];
-    const double p = pressure(w);
-    if (!(w[0] > 0) || !(p > 0) || !std::isfinite(w[4]) || !std::isfinite(w[1] + w[2] + w[3])) {
-      const mesh::Vec3& x = level_->mesh->coordinates()[i];
-      throw DivergenceError(
-          fmt::format("cfd solver: diverged at iteration {} (stage {}): node {} at ({:.4g}, {:.4g}, {:.4g}) "
-                      "has density {:.4g}, pressure {:.4g}",
-                      iteration_ + 1, stage + 1, i, x.x(), x.y(), x.z(), w[0], p),
-          iteration_ + 1, i);
-    }
+    if (!(w[0] > 0) || !(pressure(w) > 0) || !std::isfinite(w[4]) || !std::isfinite(w[1] + w[2] + w[3])) bad = i;
   }
+  // Every rank learns of a divergence anywhere, so all stop together (none waits in an exchange).
+  if (level_->max(bad >= 0 ? 1.0 : 0.0) == 0) return;
+  if (bad < 0)
+    throw DivergenceError(fmt::format("cfd solver: diverged at iteration {} (stage {}) on another rank",
+                                      iteration_ + 1, stage + 1),
+                          iteration_ + 1, -1);
+  const Conserved& w = w_[bad];
+  const mesh::Vec3& x = level_->mesh->coordinates()[bad];
+  throw DivergenceError(
+      fmt::format("cfd solver: diverged at iteration {} (stage {}): node {} at ({:.4g}, {:.4g}, {:.4g}) "
+                  "has density {:.4g}, pressure {:.4g}",
+                  iteration_ + 1, stage + 1, bad, x.x(), x.y(), x.z(), w[0], pressure(w)),
+      iteration_ + 1, bad);
 }
 
 void SteadySolver::update_stage(double alpha, std::span<const Conserved> w0) {
@@ -91,7 +99,9 @@ void SteadySolver::lusgs_update() {
   // (D + L) D^-1 (D + U) dw = -R with the Jacobians split by their spectral radius, the
   // off-diagonal products as flux differences (no matrices): D_i = V_i / dt_i + omega/2 sum_j
   // lambda_ij, and the neighbour j contributes (F(w_j + dw_j) - F(w_j)) . s_ij / 2 - omega
-  // lambda_ij dw_j / 2. Forward sweep over j < i, backward over j > i, in node order.
+  // lambda_ij dw_j / 2. Forward sweep over j < i, backward over j > i, in node order. A halo
+  // node's dw stays 0, so across an MPI cut the sweeps are block Jacobi (the converged state
+  // does not depend on it; the path to it does, slightly).
   const Level& L = *level_;
   const auto& m = *L.mesh;
   const auto edges = m.edges();
@@ -155,14 +165,18 @@ IterationReport SteadySolver::iterate() {
           if (!std::isfinite(x) && bad < 0) bad = i;
           sum += x * x;
         }
-        if (bad >= 0) {
+        if (level_->max(bad >= 0 ? 1.0 : 0.0) > 0) {
+          if (bad < 0)
+            throw DivergenceError(fmt::format("cfd solver: diverged at iteration {}: residual is not finite on "
+                                              "another rank", iteration_ + 1),
+                                  iteration_ + 1, -1);
           const mesh::Vec3& x = m.coordinates()[bad];
           throw DivergenceError(fmt::format("cfd solver: diverged at iteration {}: residual is not finite at node {} "
                                             "at ({:.4g}, {:.4g}, {:.4g})",
                                             iteration_ + 1, bad, x.x(), x.y(), x.z()),
                                 iteration_ + 1, bad);
         }
-        rep.rho_l2 = std::sqrt(sum / std::max(1, level_->node_end - level_->node_begin));
+        rep.rho_l2 = std::sqrt(level_->sum(sum) / std::max(1.0, level_->sum(level_->node_end - level_->node_begin)));
       }
     };
     if (settings_.scheme == TimeScheme::lusgs && !explicit_finish_) {
@@ -170,6 +184,7 @@ IterationReport SteadySolver::iterate() {
       lusgs_update();
       apply_symmetry();
       check_state(0);
+      level_->exchange(w_);
     } else if (settings_.scheme == TimeScheme::rk5 || explicit_finish_) {
       static constexpr double alpha[5] = {0.0695, 0.1602, 0.2898, 0.5060, 1.0};
       for (int s = 0; s < 5; ++s) {
@@ -177,6 +192,7 @@ IterationReport SteadySolver::iterate() {
         update_stage(alpha[s], w0_);
         apply_symmetry();
         check_state(s);
+        level_->exchange(w_);
       }
     } else {
       // SSP RK3 (Shu & Osher 1988) written as convex combinations of forward Euler steps.
@@ -189,6 +205,7 @@ IterationReport SteadySolver::iterate() {
           for (int k = 0; k < n_vars; ++k) w_[i][k] = c0[s] * w0_[i][k] + (1 - c0[s]) * w_[i][k];
         apply_symmetry();
         check_state(s);
+        level_->exchange(w_);
       }
     }
   } catch (const DivergenceError&) {
