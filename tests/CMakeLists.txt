@@ -25,7 +25,7 @@ aerobif_test_area(integration models cont_core)
 aerobif_test_area(tools aerobif_lib)
 aerobif_test_area(integrate cont_integrate models)
 aerobif_test_area(optimize aerobif_lib)
-aerobif_test_area(cfd cfd_mesh)
+aerobif_test_area(cfd cfd_mesh cfd_solver nlohmann_json::nlohmann_json)
 
 # Dependency rule: models/ and cfd/ never include the continuation engine.
 add_test(NAME "deps: models and cfd do not include cont"
@@ -37,6 +37,29 @@ if(TARGET test_tools)
   target_compile_definitions(test_tools PRIVATE AEROBIF_BINARY="$<TARGET_FILE:aerobif>"
                              AEROBIF_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   target_link_libraries(test_tools PRIVATE nlohmann_json::nlohmann_json)
+endif()
+
+# cfd: the command tests (tests/cfd/test_cmd_cfd.cpp, test_cfd_bad_input.cpp, the validations) run
+# the aerobif binary; tools/ is configured before tests/ (top-level CMakeLists.txt), so the target exists.
+if(TARGET test_cfd AND TARGET aerobif)
+  add_dependencies(test_cfd aerobif)
+  target_compile_definitions(test_cfd PRIVATE AEROBIF_CFD_BINARY="$<TARGET_FILE:aerobif>"
+                             AEROBIF_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                             AEROBIF_LONG_RUNS_DIR="${PROJECT_BINARY_DIR}/long-runs")
+endif()
+# The cfd long validations are doctest cases marked skip (so not discovered into the default
+# suite), run here with --no-skip under the ctest label "long". Times: 1 core of the 2-core machine.
+if(TARGET test_cfd)
+  foreach(name "cfd-solver-long: NACA 0012 M 0.5 at 1.25 deg CI slab converges to 1e-8 with CL in the published band"
+               "cfd-solver-long: NACA 0012 M 0.8 at 1.25 deg CI slab has CL and CD in the targets bands"
+               # tests/cfd/test_cfd_validation.cpp (cfd/README.md "Validation")
+               "cfd-validation-long: AR 6 wing at M 0.3 has CL within 3 percent of Helmbold and the span loading falls to zero at the tip"
+               "cfd-validation-long: NACA 0012 M 0.5 CD falls at second order on the coarsest slabs"
+               "cfd-validation-long: Goland wing at M 0.7 converges with CL within 5 percent of Helmbold and the span loading falls to zero at the tip")
+    string(REGEX REPLACE "^cfd-[a-z]+-long: " "" short "${name}")
+    add_test(NAME "long: cfd ${short}" COMMAND test_cfd --no-skip "-tc=${name}")
+    set_tests_properties("long: cfd ${short}" PROPERTIES LABELS long TIMEOUT 3600)
+  endforeach()
 endif()
 
 add_test(NAME "names: test cases are filter-safe"
