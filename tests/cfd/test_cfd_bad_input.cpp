@@ -29,9 +29,10 @@ struct Outcome {
   std::string err;
 };
 
-/// Runs `aerobif cfd ARGS --quiet` and returns how it ended and its stderr.
-Outcome run_cfd(const std::string& args) {
-  const fs::path err = fs::temp_directory_path() / "aerobif-test-cfd-badin-stderr.txt";
+/// Runs `aerobif cfd ARGS --quiet` and returns how it ended and its stderr. `tag` keeps the files of
+/// test cases that ctest runs in parallel apart.
+Outcome run_cfd(const std::string& args, const std::string& tag) {
+  const fs::path err = fs::temp_directory_path() / ("aerobif-test-cfd-badin-" + tag + "-stderr.txt");
   const std::string cmd = fmt::format("\"{}\" cfd {} --quiet 2> \"{}\"", AEROBIF_CFD_BINARY, args, err.string());
   const int status = std::system(cmd.c_str());
   std::stringstream ss;
@@ -96,12 +97,12 @@ struct Bad {
   const char* message;  ///< "KEY: reason" expected after "FILE: "
 };
 
-void check_bad_input(const Bad& b) {
+void check_bad_input(const Bad& b, const std::string& tag) {
   CAPTURE(b.what);
-  const fs::path f = write_case("aerobif-test-cfd-badin.toml", b.text);
-  const fs::path out = fs::temp_directory_path() / "aerobif-test-cfd-badin";
+  const fs::path f = write_case("aerobif-test-cfd-badin-" + tag + ".toml", b.text);
+  const fs::path out = fs::temp_directory_path() / ("aerobif-test-cfd-badin-" + tag);
   fs::remove_all(out);
-  const Outcome r = run_cfd(fmt::format("\"{}\" --out \"{}\"", f.string(), out.string()));
+  const Outcome r = run_cfd(fmt::format("\"{}\" --out \"{}\"", f.string(), out.string()), tag);
   CAPTURE(r.err);
   REQUIRE(r.exited);
   CHECK(r.code == 2);
@@ -123,7 +124,7 @@ TEST_CASE("cfd-command: a mesh with inverted cells is bad input naming the cell"
       {"sweep 79 deg over one wing layer",
        replaced(kWing, "wing_layers = 4", "wing_layers = 1\nsweep_deg = 79"), "cfd.mesh: cfd mesh: inverted cell: prism"},
   };
-  for (const Bad& b : cases) check_bad_input(b);
+  for (const Bad& b : cases) check_bad_input(b, "mesh");
 }
 
 TEST_CASE("cfd-command: Mach <= 0 or not a number is bad input" * doctest::test_suite("cfd-command")) {
@@ -136,7 +137,7 @@ TEST_CASE("cfd-command: Mach <= 0 or not a number is bad input" * doctest::test_
       {"Mach a string", replaced(kSlab, "mach = 0.8", "mach = \"0.8\""), "cfd.flow.mach: expected a number"},
       {"Mach missing", replaced(kSlab, "mach = 0.8", ""), "cfd.flow.mach: missing"},
   };
-  for (const Bad& b : cases) check_bad_input(b);
+  for (const Bad& b : cases) check_bad_input(b, "mach");
 }
 
 TEST_CASE("cfd-command: a far field inside the body is bad input" * doctest::test_suite("cfd-command")) {
@@ -150,7 +151,7 @@ TEST_CASE("cfd-command: a far field inside the body is bad input" * doctest::tes
       {"R inside the O-grid of a wing", replaced(kWing, "far_field_radius = 10", "far_field_radius = 1.3"),
        "cfd.mesh: cfd mesh: gmsh domain: far field radius 1.3 chords is too small for the O-grid"},
   };
-  for (const Bad& b : cases) check_bad_input(b);
+  for (const Bad& b : cases) check_bad_input(b, "far-field");
 }
 
 TEST_CASE("cfd-command: a diverging run exits 3 naming the iteration and node and keeps the last good checkpoint" *
@@ -162,7 +163,7 @@ TEST_CASE("cfd-command: a diverging run exits 3 naming the iteration and node an
                                          "checkpoint_every = 2\nscheme = \"rk5\"\ncfl = 12"));
   const fs::path out = fs::temp_directory_path() / "aerobif-test-cfd-badin-diverge";
   fs::remove_all(out);
-  const Outcome r = run_cfd(fmt::format("\"{}\" --out \"{}\"", f.string(), out.string()));
+  const Outcome r = run_cfd(fmt::format("\"{}\" --out \"{}\"", f.string(), out.string()), "diverge");
   MESSAGE(r.err);
   REQUIRE(r.exited);
   CHECK(r.code == 3);
@@ -181,7 +182,8 @@ TEST_CASE("cfd-command: a diverging run exits 3 naming the iteration and node an
     const fs::path ok = write_case("aerobif-test-cfd-badin-continue.toml", kSlab);
     const int last_good = 2 * ((iteration - 1) / 2);
     const Outcome again = run_cfd(fmt::format("\"{}\" --out \"{}\" --restart --set cfd.solver.max_iterations={}",
-                                              ok.string(), out.string(), last_good + 5));
+                                              ok.string(), out.string(), last_good + 5),
+                                  "diverge");
     CAPTURE(again.err);
     REQUIRE(again.exited);
     CHECK(again.code == 3);  // max_iterations without the drop: not converged, not diverged
