@@ -1,10 +1,13 @@
 // Cost of one steady Euler residual evaluation (1 core): ns per node and per edge on the CI
 // NACA 0012 slab and on the AR 6 wing of the mesh example, for the second-order residual with
-// the limiter computed, with it frozen, and first order; and one LU-SGS iteration.
+// the limiter computed, with it frozen, and first order; one LU-SGS iteration; one full FAS
+// multigrid cycle (2 and 3 levels, V and W) per fine node and fine edge.
 //   build-cfd/cfd/examples/cfd_solver_bench [repeats]
 #include <fmt/core.h>
 
+#include <algorithm>
 #include <chrono>
+#include <string>
 #include <cstdlib>
 
 #include "cfd/mesh/wing_mesh.hpp"
@@ -43,6 +46,26 @@ void bench(const char* name, const mesh::EdgeMesh& m, int repeats) {
   const double t = (now() - t0) / repeats;
   fmt::print("  LU-SGS iteration (residual + sweeps)  {:7.3f} ms  {:6.0f} ns/node  {:6.0f} ns/edge\n", 1e3 * t, 1e9 * t / n,
              1e9 * t / e);
+  // One full FAS cycle (1 pre- and 1 post-smoothing per level), per fine node and fine edge.
+  for (int levels : {2, 3}) {
+    for (auto cycle : {solver::MultigridCycle::v, solver::MultigridCycle::w}) {
+      solver::SteadySolver mg(level, inf, {},
+                              {.scheme = solver::TimeScheme::lusgs, .cfl = 20, .lusgs_omega = 1.1,
+                               .multigrid_levels = levels, .multigrid_cycle = cycle});
+      mg.initialise_free_stream();
+      std::copy(s.state().begin(), s.state().end(), mg.state().begin());
+      mg.iterate();
+      const double wu0 = mg.work_units();
+      const double c0 = now();
+      for (int k = 0; k < repeats; ++k) mg.iterate();
+      const double tc = (now() - c0) / repeats;
+      std::string ratios;
+      for (int l = 1; l < mg.n_levels(); ++l) ratios += fmt::format(" {:.2f}", mg.agglomeration(l).ratio());
+      fmt::print("  {}-level {}-cycle (ratios{}; {:.2f} WU) {:7.3f} ms  {:6.0f} ns/node  {:6.0f} ns/edge  = {:.2f} LU-SGS iterations\n",
+                 mg.n_levels(), cycle == solver::MultigridCycle::v ? "V" : "W", ratios, (mg.work_units() - wu0) / repeats,
+                 1e3 * tc, 1e9 * tc / n, 1e9 * tc / e, tc / t);
+    }
+  }
 }
 }  // namespace
 

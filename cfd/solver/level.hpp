@@ -1,9 +1,13 @@
-// One grid level as the flow solver sees it: the mesh (connectivity + moving coordinates + dual
-// metrics) and the boundary condition of every boundary vertex. A multigrid coarse level is
-// another Level over an agglomerated mesh; an MPI rank's level covers its own node range.
+// One grid level as the flow solver sees it: the graph (nodes, edges with dual-face area vectors,
+// control volumes, boundary vertices with their areas) and the boundary condition of every
+// boundary vertex. The fine level reads its graph from the EdgeMesh (connectivity + moving
+// coordinates + median-dual metrics); a multigrid coarse level (agglomeration.hpp) owns an
+// agglomerated graph of the same shape. An MPI rank's level covers its own node range.
 #pragma once
 
 #include <cstdint>
+#include <memory>
+#include <span>
 #include <vector>
 
 #include "cfd/mesh/edge_mesh.hpp"
@@ -29,21 +33,42 @@ struct BoundaryMap {
   }
 };
 
-struct Level {
-  /// The mesh must outlive the level; its coordinates may move (then call mesh.update_metrics()).
-  Level(const mesh::EdgeMesh& mesh, BoundaryMap map = {});
+/// The graph of a coarse (agglomerated) level, in the EdgeMesh's conventions: edges n0 < n1
+/// sorted, area vectors directed n0 -> n1, boundary vertices sorted by (node, marker).
+struct LevelGraph {
+  int n_nodes = 0;
+  std::vector<mesh::Edge> edges;
+  std::vector<mesh::Vec3> edge_area;               ///< [m^2]
+  std::vector<double> volume;                      ///< [m^3]
+  std::vector<mesh::Vec3> coordinates;             ///< volume-weighted centroids [m]
+  std::vector<mesh::BoundaryVertex> boundary_vertices;
+  std::vector<mesh::Vec3> boundary_area;           ///< outward [m^2]
+};
 
-  const mesh::EdgeMesh* mesh;
-  std::vector<BoundaryKind> vertex_kind;  ///< per boundary vertex (mesh.boundary_vertices() order)
+struct Level {
+  /// The fine level. The mesh must outlive the level; its coordinates may move (then call
+  /// mesh.update_metrics()).
+  Level(const mesh::EdgeMesh& mesh, BoundaryMap map = {});
+  /// A coarse level over its own graph; kinds per boundary vertex, layer_begin its node range per layer.
+  Level(std::shared_ptr<const LevelGraph> graph, std::vector<BoundaryKind> kinds, std::vector<int> layer_begin);
+
+  const mesh::EdgeMesh* mesh = nullptr;      ///< the fine level's mesh (nullptr on a coarse level)
+  std::shared_ptr<const LevelGraph> graph;   ///< a coarse level's graph (nullptr on the fine level)
+  std::vector<BoundaryKind> vertex_kind;  ///< per boundary vertex (boundary_vertices() order)
   std::vector<int> n_neighbours;          ///< edges per node (implicit residual smoothing)
   /// Node-to-edge adjacency (CSR): the edges of node i are adj_edge[adj_begin[i] .. adj_begin[i + 1]),
   /// with the other node in adj_node (the LU-SGS sweeps visit a node's neighbours in node order).
   std::vector<int> adj_begin, adj_edge, adj_node;
   int node_begin = 0, node_end = 0;       ///< the nodes this level owns and updates (an MPI rank's layers)
+  /// Nodes of layer k: [layer_begin[k], layer_begin[k + 1]) on this level (coarse levels are
+  /// numbered layer by layer too, so an MPI rank's layers are a contiguous node range on every level).
+  std::vector<int> layer_begin;
   /// The other ranks (nullptr: one rank, the whole mesh). With MPI the mesh is the rank's layers
   /// plus two halo layers on each side that hold copies of the neighbours' nodes, so every owned
   /// node's residual (gradients and limiter included) is computed exactly as on one rank.
   const Halo* halo = nullptr;
+  /// A coarse level's halo (fine.halo->for_level(layer_begin)); halo points to it.
+  std::shared_ptr<const Halo> own_halo;
 
   /// Fills the halo nodes of w from their owners (no-op on one rank).
   void exchange(std::span<Conserved> w) const {
@@ -53,7 +78,27 @@ struct Level {
   double min(double x) const { return halo ? halo->min(x) : x; }
   double max(double x) const { return halo ? halo->max(x) : x; }
 
-  int n_nodes() const { return mesh->n_nodes(); }
+  int n_nodes() const { return mesh ? mesh->n_nodes() : graph->n_nodes; }
+  std::span<const mesh::Edge> edges() const { return mesh ? mesh->edges() : std::span<const mesh::Edge>(graph->edges); }
+  /// Dual-face area vector of every edge, directed n0 -> n1 [m^2].
+  std::span<const mesh::Vec3> edge_areas() const {
+    return mesh ? std::span<const mesh::Vec3>(mesh->dual().edge_area) : std::span<const mesh::Vec3>(graph->edge_area);
+  }
+  std::span<const double> volumes() const {  ///< [m^3]
+    return mesh ? std::span<const double>(mesh->dual().volume) : std::span<const double>(graph->volume);
+  }
+  std::span<const mesh::Vec3> coordinates() const {  ///< [m]
+    return mesh ? mesh->coordinates() : std::span<const mesh::Vec3>(graph->coordinates);
+  }
+  std::span<const mesh::BoundaryVertex> boundary_vertices() const {
+    return mesh ? mesh->boundary_vertices() : std::span<const mesh::BoundaryVertex>(graph->boundary_vertices);
+  }
+  std::span<const mesh::Vec3> boundary_areas() const {  ///< outward [m^2]
+    return mesh ? std::span<const mesh::Vec3>(mesh->dual().boundary_area) : std::span<const mesh::Vec3>(graph->boundary_area);
+  }
+
+ private:
+  void build_adjacency();
 };
 
 }  // namespace cfd::solver

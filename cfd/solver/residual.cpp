@@ -46,16 +46,17 @@ inline double venkat(double d1, double d2, double eps2) {
 }
 
 void green_gauss(const Level& level, Workspace& ws) {
-  const auto& m = *level.mesh;
-  const auto edges = m.edges();
-  const int n = m.n_nodes();
+  const auto edges = level.edges();
+  const auto area = level.edge_areas();
+  const auto vol = level.volumes();
+  const int n = level.n_nodes();
   for (int i = 0; i < n; ++i)
     for (auto& row : ws.grad[i].g) row[0] = row[1] = row[2] = 0;
   // Difference form 0.5 (q_j - q_i) s_ij: equal to the face-average form because every control
   // volume closes, and exactly zero for a uniform field (no boundary term needed).
   for (std::size_t e = 0; e < edges.size(); ++e) {
     const int a = edges[e].n0, b = edges[e].n1;
-    const double* s = m.edge_area(int(e)).data();
+    const double* s = area[e].data();
     const Primitive& qa = ws.q[a];
     const Primitive& qb = ws.q[b];
     Gradient& ga = ws.grad[a];
@@ -69,17 +70,18 @@ void green_gauss(const Level& level, Workspace& ws) {
     }
   }
   for (int i = 0; i < n; ++i) {
-    const double iv = 1.0 / m.volume(i);
+    const double iv = 1.0 / vol[i];
     for (auto& row : ws.grad[i].g) row[0] *= iv, row[1] *= iv, row[2] *= iv;
   }
   // The flow is mirror-symmetric across a symmetry plane, so the normal derivative vanishes
   // there. Without this, a quasi-2D slab (every node on a plane) reconstructs both sides of a
   // spanwise face to the same mid-point value: no upwind dissipation across the slab, and a mode
   // odd between the layers never decays (it stalled the M = 0.8 case at a drop of 3e-6).
-  const auto bv = m.boundary_vertices();
+  const auto bv = level.boundary_vertices();
+  const auto barea = level.boundary_areas();
   for (std::size_t v = 0; v < bv.size(); ++v) {
     if (level.vertex_kind[v] != BoundaryKind::symmetry) continue;
-    const mesh::Vec3 nv = m.boundary_area(int(v)).normalized();
+    const mesh::Vec3 nv = barea[v].normalized();
     for (auto& row : ws.grad[bv[v].node].g) {
       const double d = row[0] * nv[0] + row[1] * nv[1] + row[2] * nv[2];
       for (int k = 0; k < 3; ++k) row[k] -= d * nv[k];
@@ -88,10 +90,9 @@ void green_gauss(const Level& level, Workspace& ws) {
 }
 
 void venkatakrishnan(const Level& level, const ResidualOptions& o, Workspace& ws) {
-  const auto& m = *level.mesh;
-  const auto edges = m.edges();
-  const auto x = m.coordinates();
-  const int n = m.n_nodes();
+  const auto edges = level.edges();
+  const auto x = level.coordinates();
+  const int n = level.n_nodes();
   Primitive lo = ws.q[level.node_begin], hi = lo;
   for (int i = 0; i < n; ++i) {
     ws.dmin[i] = ws.dmax[i] = Primitive{0, 0, 0, 0, 0};
@@ -129,15 +130,15 @@ void venkatakrishnan(const Level& level, const ResidualOptions& o, Workspace& ws
 
 void compute_residual(const Level& level, std::span<const Conserved> w, const FreeStream& inf,
                       const ResidualOptions& o, Workspace& ws, std::span<Conserved> r) {
-  const auto& m = *level.mesh;
-  const int n = m.n_nodes();
+  const int n = level.n_nodes();
   if (int(ws.q.size()) != n) ws.resize(n);
   for (int i = 0; i < n; ++i) {
     ws.q[i] = to_primitive(w[i]);
     r[i] = Conserved{0, 0, 0, 0, 0};
   }
-  const auto edges = m.edges();
-  const auto x = m.coordinates();
+  const auto edges = level.edges();
+  const auto area = level.edge_areas();
+  const auto x = level.coordinates();
   const bool second = o.order >= 2;
   if (second) {
     green_gauss(level, ws);
@@ -151,7 +152,7 @@ void compute_residual(const Level& level, std::span<const Conserved> w, const Fr
 
   for (std::size_t e = 0; e < edges.size(); ++e) {
     const int a = edges[e].n0, b = edges[e].n1;
-    const double* s = m.edge_area(int(e)).data();
+    const double* s = area[e].data();
     Primitive ql = ws.q[a], qr = ws.q[b];
     if (second) {
       const mesh::Vec3 h = 0.5 * (x[b] - x[a]);
@@ -171,10 +172,11 @@ void compute_residual(const Level& level, std::span<const Conserved> w, const Fr
     for (int k = 0; k < n_vars; ++k) ra[k] += f[k], rb[k] -= f[k];
   }
 
-  const auto bv = m.boundary_vertices();
+  const auto bv = level.boundary_vertices();
+  const auto barea = level.boundary_areas();
   for (std::size_t v = 0; v < bv.size(); ++v) {
     const int i = bv[v].node;
-    const double* s = m.boundary_area(int(v)).data();
+    const double* s = barea[v].data();
     const Primitive& q = ws.q[i];
     Conserved f;
     if (level.vertex_kind[v] == BoundaryKind::far_field) {
@@ -189,23 +191,24 @@ void compute_residual(const Level& level, std::span<const Conserved> w, const Fr
 }
 
 void spectral_radius(const Level& level, std::span<const Conserved> w, std::vector<double>& lambda) {
-  const auto& m = *level.mesh;
-  const int n = m.n_nodes();
+  const int n = level.n_nodes();
   lambda.assign(n, 0.0);
-  const auto edges = m.edges();
+  const auto edges = level.edges();
+  const auto area = level.edge_areas();
   for (std::size_t e = 0; e < edges.size(); ++e) {
     const int a = edges[e].n0, b = edges[e].n1;
-    const mesh::Vec3& s = m.edge_area(int(e));
+    const mesh::Vec3& s = area[e];
     const Primitive qa = to_primitive(w[a]), qb = to_primitive(w[b]);
     const double un = 0.5 * ((qa[1] + qb[1]) * s[0] + (qa[2] + qb[2]) * s[1] + (qa[3] + qb[3]) * s[2]);
     const double c = 0.5 * (sound_speed(qa) + sound_speed(qb));
     const double l = std::abs(un) + c * std::sqrt(s[0] * s[0] + s[1] * s[1] + s[2] * s[2]);
     lambda[a] += l, lambda[b] += l;
   }
-  const auto bv = m.boundary_vertices();
+  const auto bv = level.boundary_vertices();
+  const auto barea = level.boundary_areas();
   for (std::size_t v = 0; v < bv.size(); ++v) {
     const int i = bv[v].node;
-    const mesh::Vec3& s = m.boundary_area(int(v));
+    const mesh::Vec3& s = barea[v];
     const Primitive q = to_primitive(w[i]);
     lambda[i] += std::abs(q[1] * s[0] + q[2] * s[1] + q[3] * s[2]) +
                  sound_speed(q) * std::sqrt(s[0] * s[0] + s[1] * s[1] + s[2] * s[2]);

@@ -5,12 +5,104 @@
 #include <cmath>
 #include <cstring>
 #include <fstream>
+#include <stdexcept>
 
 namespace cfd::solver {
 
 namespace {
+
 constexpr char kMagic[] = "aerobif-cfd-checkpoint-2";
+
+/// Cost of a residual evaluated on its own, in LU-SGS iterations (residual + sweeps) of the same
+/// level: 4.6 ms of 7.0 ms on the CI slab (cfd_solver_bench, second order).
+constexpr double kResidualWork = 0.65;
+
+/// Symmetry vertices among the level's owned nodes.
+std::vector<int> owned_symmetry_vertices(const Level& level) {
+  std::vector<int> out;
+  const auto bv = level.boundary_vertices();
+  for (std::size_t v = 0; v < bv.size(); ++v)
+    if (level.vertex_kind[v] == BoundaryKind::symmetry && bv[v].node >= level.node_begin && bv[v].node < level.node_end)
+      out.push_back(int(v));
+  return out;
 }
+
+/// The normal momentum removed (pressure kept), so a symmetry plane stays exactly one.
+void remove_normal_momentum(const Level& level, std::span<const int> sym_vertices, std::span<Conserved> state) {
+  const auto bv = level.boundary_vertices();
+  const auto barea = level.boundary_areas();
+  for (int v : sym_vertices) {
+    const mesh::Vec3 n = barea[v].normalized();
+    Conserved& w = state[bv[v].node];
+    const double mn = w[1] * n[0] + w[2] * n[1] + w[3] * n[2];
+    w[4] -= 0.5 * mn * mn / w[0];
+    for (int k = 0; k < 3; ++k) w[1 + k] -= mn * n[k];
+  }
+}
+
+/// First owned node with a non-physical state (-1: none), on this rank.
+int first_bad_node(const Level& level, std::span<const Conserved> state) {
+  for (int i = level.node_begin; i < level.node_end; ++i) {
+    const Conserved& w = state[i];
+    if (!(w[0] > 0) || !(pressure(w) > 0) || !std::isfinite(w[4]) || !std::isfinite(w[1] + w[2] + w[3])) return i;
+  }
+  return -1;
+}
+
+/// (D + L) D^-1 (D + U) dw = -r with the Jacobians split by their spectral radius, the
+/// off-diagonal products as flux differences (no matrices): D_i = V_i / dt_i + omega/2 sum_j
+/// lambda_ij, and the neighbour j contributes (F(w_j + dw_j) - F(w_j)) . s_ij / 2 - omega
+/// lambda_ij dw_j / 2. Forward sweep over j < i, backward over j > i, in node order. A halo
+/// node's dw stays 0, so across an MPI cut the sweeps are block Jacobi (the converged state
+/// does not depend on it; the path to it does, slightly). q: the primitive variables of w.
+void lusgs_sweep(const Level& L, std::span<Conserved> w, std::span<const Conserved> r, std::span<const Primitive> q,
+                 std::span<const double> lambda, double cfl, double omega, std::vector<double>& edge_lambda,
+                 std::vector<double>& diag, std::vector<Conserved>& dw) {
+  const auto edges = L.edges();
+  const auto area = L.edge_areas();
+  edge_lambda.resize(edges.size());
+  diag.assign(w.size(), 0.0);
+  for (std::size_t e = 0; e < edges.size(); ++e) {
+    const int a = edges[e].n0, b = edges[e].n1;
+    const mesh::Vec3& s = area[e];
+    const Primitive qa = q[a], qb = q[b];
+    const double un = 0.5 * ((qa[1] + qb[1]) * s[0] + (qa[2] + qb[2]) * s[1] + (qa[3] + qb[3]) * s[2]);
+    const double l = std::abs(un) + 0.5 * (sound_speed(qa) + sound_speed(qb)) * s.norm();
+    edge_lambda[e] = l;
+    diag[a] += 0.5 * omega * l, diag[b] += 0.5 * omega * l;
+  }
+  for (int i = L.node_begin; i < L.node_end; ++i) diag[i] += lambda[i] / cfl;
+  auto neighbour = [&](int i, int k, Conserved& acc) {
+    const int e = L.adj_edge[k], j = L.adj_node[k];
+    const mesh::Vec3& se = area[e];
+    const double sg = edges[e].n0 == i ? 1.0 : -1.0;
+    const double s[3] = {sg * se[0], sg * se[1], sg * se[2]};
+    Conserved wj = w[j];
+    for (int c = 0; c < n_vars; ++c) wj[c] += dw[j][c];
+    const Conserved f1 = euler_flux(to_primitive(wj), s), f0 = euler_flux(q[j], s);
+    const double ol = omega * edge_lambda[e];
+    for (int c = 0; c < n_vars; ++c) acc[c] -= 0.5 * (f1[c] - f0[c] - ol * dw[j][c]);
+  };
+  dw.resize(w.size());
+  for (auto& d : dw) d = Conserved{0, 0, 0, 0, 0};
+  for (int i = L.node_begin; i < L.node_end; ++i) {
+    Conserved acc;
+    for (int c = 0; c < n_vars; ++c) acc[c] = -r[i][c];
+    for (int k = L.adj_begin[i]; k < L.adj_begin[i + 1]; ++k)
+      if (L.adj_node[k] < i) neighbour(i, k, acc);
+    for (int c = 0; c < n_vars; ++c) dw[i][c] = acc[c] / diag[i];
+  }
+  for (int i = L.node_end - 1; i >= L.node_begin; --i) {
+    Conserved acc{0, 0, 0, 0, 0};
+    for (int k = L.adj_begin[i]; k < L.adj_begin[i + 1]; ++k)
+      if (L.adj_node[k] > i) neighbour(i, k, acc);
+    for (int c = 0; c < n_vars; ++c) dw[i][c] += acc[c] / diag[i];
+  }
+  for (int i = L.node_begin; i < L.node_end; ++i)
+    for (int c = 0; c < n_vars; ++c) w[i][c] += dw[i][c];
+}
+
+}  // namespace
 
 SteadySolver::SteadySolver(const Level& level, const FreeStream& inf, const ResidualOptions& residual,
                            const SteadySettings& settings)
@@ -19,10 +111,27 @@ SteadySolver::SteadySolver(const Level& level, const FreeStream& inf, const Resi
   ws_.resize(n);
   w_.assign(n, inf.conserved());
   w0_ = r_ = rs_ = tmp_ = w_;
-  const auto bv = level.mesh->boundary_vertices();
-  for (std::size_t v = 0; v < bv.size(); ++v)
-    if (level.vertex_kind[v] == BoundaryKind::symmetry && bv[v].node >= level.node_begin && bv[v].node < level.node_end)
-      sym_vertices_.push_back(int(v));
+  sym_vertices_ = owned_symmetry_vertices(level);
+  // Multigrid: the coarse levels, each agglomerated from the one above, while a level still
+  // coarsens (at least 8 nodes per layer left).
+  if (settings.multigrid_levels > 1 && settings.scheme != TimeScheme::lusgs)
+    throw std::invalid_argument("cfd solver: multigrid needs scheme = lusgs");
+  const double fine_owned = level.sum(level.node_end - level.node_begin);
+  for (int l = 1; l < settings.multigrid_levels; ++l) {
+    const Level& above = l == 1 ? level : coarse_.back()->level;
+    Agglomeration agg = agglomerate(above);
+    const int n_layers = int(above.layer_begin.size()) - 1;
+    if (agg.n_coarse >= above.n_nodes() || agg.n_coarse < 8 * n_layers) break;
+    Level lc = cfd::solver::coarse_level(above, agg);
+    auto c = std::make_unique<Coarse>(std::move(agg), std::move(lc));
+    const int nc = c->level.n_nodes();
+    c->ws.resize(nc);
+    c->w.assign(nc, inf.conserved());
+    c->w_start = c->r = c->forcing = c->dw = c->w;
+    c->sym_vertices = owned_symmetry_vertices(c->level);
+    c->work = c->level.sum(c->level.node_end - c->level.node_begin) / fine_owned;
+    coarse_.push_back(std::move(c));
+  }
 }
 
 void SteadySolver::initialise_free_stream() {
@@ -31,6 +140,7 @@ void SteadySolver::initialise_free_stream() {
   explicit_finish_ = false;
   first_ = 0;
   last_drop_ = 1;
+  work_units_ = 0;
   ws_.limiter_frozen = ws_.phi_valid = false;
 }
 
@@ -38,7 +148,7 @@ void SteadySolver::smooth() {
   // Central implicit residual smoothing (Jameson): (1 + eps n_i) Rs_i - eps sum_j Rs_j = R_i, by
   // Jacobi sweeps. It widens the explicit stability region, so a larger CFL pays for the sweeps.
   const double eps = settings_.smoothing;
-  const auto edges = level_->mesh->edges();
+  const auto edges = level_->edges();
   std::copy(r_.begin(), r_.end(), rs_.begin());
   for (int sweep = 0; sweep < settings_.smoothing_sweeps; ++sweep) {
     level_->exchange(rs_);
@@ -52,25 +162,10 @@ void SteadySolver::smooth() {
   }
 }
 
-void SteadySolver::apply_symmetry() {
-  // The normal momentum is removed (pressure kept), so a symmetry plane stays exactly one.
-  const auto& m = *level_->mesh;
-  const auto bv = m.boundary_vertices();
-  for (int v : sym_vertices_) {
-    const mesh::Vec3 n = m.boundary_area(v).normalized();
-    Conserved& w = w_[bv[v].node];
-    const double mn = w[1] * n[0] + w[2] * n[1] + w[3] * n[2];
-    w[4] -= 0.5 * mn * mn / w[0];
-    for (int k = 0; k < 3; ++k) w[1 + k] -= mn * n[k];
-  }
-}
+void SteadySolver::apply_symmetry() { remove_normal_momentum(*level_, sym_vertices_, w_); }
 
 void SteadySolver::check_state(int stage) const {
-  int bad = -1;
-  for (int i = level_->node_begin; i < level_->node_end && bad < 0; ++i) {
-    const Conserved& w = w_[i];
-    if (!(w[0] > 0) || !(pressure(w) > 0) || !std::isfinite(w[4]) || !std::isfinite(w[1] + w[2] + w[3])) bad = i;
-  }
+  const int bad = first_bad_node(*level_, w_);
   // Every rank learns of a divergence anywhere, so all stop together (none waits in an exchange).
   if (level_->max(bad >= 0 ? 1.0 : 0.0) == 0) return;
   if (bad < 0)
@@ -78,7 +173,7 @@ void SteadySolver::check_state(int stage) const {
                                       iteration_ + 1, stage + 1),
                           iteration_ + 1, -1);
   const Conserved& w = w_[bad];
-  const mesh::Vec3& x = level_->mesh->coordinates()[bad];
+  const mesh::Vec3& x = level_->coordinates()[bad];
   throw DivergenceError(
       fmt::format("cfd solver: diverged at iteration {} (stage {}): node {} at ({:.4g}, {:.4g}, {:.4g}) "
                   "has density {:.4g}, pressure {:.4g}",
@@ -96,96 +191,150 @@ void SteadySolver::update_stage(double alpha, std::span<const Conserved> w0) {
 }
 
 void SteadySolver::lusgs_update() {
-  // (D + L) D^-1 (D + U) dw = -R with the Jacobians split by their spectral radius, the
-  // off-diagonal products as flux differences (no matrices): D_i = V_i / dt_i + omega/2 sum_j
-  // lambda_ij, and the neighbour j contributes (F(w_j + dw_j) - F(w_j)) . s_ij / 2 - omega
-  // lambda_ij dw_j / 2. Forward sweep over j < i, backward over j > i, in node order. A halo
-  // node's dw stays 0, so across an MPI cut the sweeps are block Jacobi (the converged state
-  // does not depend on it; the path to it does, slightly).
-  const Level& L = *level_;
-  const auto& m = *L.mesh;
-  const auto edges = m.edges();
-  const double omega = settings_.lusgs_omega;
-  edge_lambda_.resize(edges.size());
-  diag_.assign(w_.size(), 0.0);
-  for (std::size_t e = 0; e < edges.size(); ++e) {
-    const int a = edges[e].n0, b = edges[e].n1;
-    const mesh::Vec3& s = m.edge_area(int(e));
-    const Primitive qa = ws_.q[a], qb = ws_.q[b];
-    const double un = 0.5 * ((qa[1] + qb[1]) * s[0] + (qa[2] + qb[2]) * s[1] + (qa[3] + qb[3]) * s[2]);
-    const double l = std::abs(un) + 0.5 * (sound_speed(qa) + sound_speed(qb)) * s.norm();
-    edge_lambda_[e] = l;
-    diag_[a] += 0.5 * omega * l, diag_[b] += 0.5 * omega * l;
+  lusgs_sweep(*level_, w_, r_, ws_.q, lambda_, settings_.cfl, settings_.lusgs_omega, edge_lambda_, diag_, tmp_);
+}
+
+double SteadySolver::residual_norm() const {
+  const auto vol = level_->volumes();
+  double sum = 0;
+  int bad = -1;
+  for (int i = level_->node_begin; i < level_->node_end; ++i) {
+    const double x = r_[i][0] / vol[i];
+    if (!std::isfinite(x) && bad < 0) bad = i;
+    sum += x * x;
   }
-  for (int i = L.node_begin; i < L.node_end; ++i) diag_[i] += lambda_[i] / settings_.cfl;
-  auto& dw = tmp_;
-  auto neighbour = [&](int i, int k, Conserved& acc) {
-    const int e = L.adj_edge[k], j = L.adj_node[k];
-    const mesh::Vec3& se = m.edge_area(e);
-    const double sg = edges[e].n0 == i ? 1.0 : -1.0;
-    const double s[3] = {sg * se[0], sg * se[1], sg * se[2]};
-    Conserved wj = w_[j];
-    for (int c = 0; c < n_vars; ++c) wj[c] += dw[j][c];
-    const Conserved f1 = euler_flux(to_primitive(wj), s), f0 = euler_flux(ws_.q[j], s);
-    const double ol = omega * edge_lambda_[e];
-    for (int c = 0; c < n_vars; ++c) acc[c] -= 0.5 * (f1[c] - f0[c] - ol * dw[j][c]);
+  if (level_->max(bad >= 0 ? 1.0 : 0.0) > 0) {
+    if (bad < 0)
+      throw DivergenceError(fmt::format("cfd solver: diverged at iteration {}: residual is not finite on "
+                                        "another rank", iteration_ + 1),
+                            iteration_ + 1, -1);
+    const mesh::Vec3& x = level_->coordinates()[bad];
+    throw DivergenceError(fmt::format("cfd solver: diverged at iteration {}: residual is not finite at node {} "
+                                      "at ({:.4g}, {:.4g}, {:.4g})",
+                                      iteration_ + 1, bad, x.x(), x.y(), x.z()),
+                          iteration_ + 1, bad);
+  }
+  return std::sqrt(level_->sum(sum) / std::max(1.0, level_->sum(level_->node_end - level_->node_begin)));
+}
+
+void SteadySolver::fine_smoothing(IterationReport* rep) {
+  spectral_radius(*level_, w_, lambda_);
+  compute_residual(*level_, w_, inf_, ropt_, ws_, r_);
+  if (rep) rep->rho_l2 = residual_norm();
+  lusgs_update();
+  apply_symmetry();
+  check_state(0);
+  level_->exchange(w_);
+  work_units_ += 1;
+}
+
+ProlongationSmoothing SteadySolver::prolongation_smoothing() const {
+  return {.passes = settings_.multigrid_correction_smoothing, .epsilon = 0.5};
+}
+
+void SteadySolver::multigrid_cycle(IterationReport& rep) {
+  // FAS (Brandt; Jameson 1983): smooth, restrict state and residual, solve the coarse problem
+  // R_c(w_c) + P_c = 0 with P_c = sum r_f - R_c(I w_f) (so that the coarse residual at I w_f is
+  // the restricted fine residual), add the coarse change back, smooth again.
+  bool reported = false;
+  for (int k = 0; k < settings_.multigrid_pre_smoothing; ++k, reported = true) fine_smoothing(reported ? nullptr : &rep);
+  compute_residual(*level_, w_, inf_, ropt_, ws_, r_);
+  work_units_ += kResidualWork;
+  if (!reported) rep.rho_l2 = residual_norm();
+  Coarse& c = *coarse_[0];
+  restrict_state(*level_, c.level, c.agglomeration, w_, c.w);
+  c.level.exchange(c.w);
+  c.w_start = c.w;
+  ResidualOptions first = ropt_;
+  first.order = 1;
+  first.limiter = Limiter::none;
+  compute_residual(c.level, c.w, inf_, first, c.ws, c.r);
+  work_units_ += kResidualWork * c.work;
+  restrict_residual(*level_, c.agglomeration, r_, c.forcing);
+  for (int i = c.level.node_begin; i < c.level.node_end; ++i)
+    for (int k = 0; k < n_vars; ++k) c.forcing[i][k] -= c.r[i][k];
+  coarse_cycle(1);
+  prolong_correction(*level_, c.agglomeration, c.w, c.w_start, w_, prolongation_smoothing(), rs_, tmp_);
+  apply_symmetry();
+  check_state(0);
+  level_->exchange(w_);
+  for (int k = 0; k < settings_.multigrid_post_smoothing; ++k) fine_smoothing(nullptr);
+}
+
+void SteadySolver::coarse_cycle(int l) {
+  Coarse& c = *coarse_[l - 1];
+  ResidualOptions first = ropt_;
+  first.order = 1;
+  first.limiter = Limiter::none;
+  auto residual = [&] {
+    compute_residual(c.level, c.w, inf_, first, c.ws, c.r);
+    for (int i = c.level.node_begin; i < c.level.node_end; ++i)
+      for (int k = 0; k < n_vars; ++k) c.r[i][k] += c.forcing[i][k];
   };
-  for (auto& d : dw) d = Conserved{0, 0, 0, 0, 0};
-  for (int i = L.node_begin; i < L.node_end; ++i) {
-    Conserved acc;
-    for (int c = 0; c < n_vars; ++c) acc[c] = -r_[i][c];
-    for (int k = L.adj_begin[i]; k < L.adj_begin[i + 1]; ++k)
-      if (L.adj_node[k] < i) neighbour(i, k, acc);
-    for (int c = 0; c < n_vars; ++c) dw[i][c] = acc[c] / diag_[i];
+  auto check = [&] {
+    const int bad = first_bad_node(c.level, c.w);
+    if (c.level.max(bad >= 0 ? 1.0 : 0.0) == 0) return;
+    throw DivergenceError(fmt::format("cfd solver: diverged at iteration {} on multigrid level {}{}", iteration_ + 1, l,
+                                      bad >= 0 ? fmt::format(" (coarse node {})", bad) : std::string(" on another rank")),
+                          iteration_ + 1, -1);
+  };
+  auto smooth = [&] {
+    spectral_radius(c.level, c.w, c.lambda);
+    residual();
+    lusgs_sweep(c.level, c.w, c.r, c.ws.q, c.lambda, settings_.cfl, settings_.lusgs_omega, c.edge_lambda, c.diag, c.dw);
+    remove_normal_momentum(c.level, c.sym_vertices, c.w);
+    check();
+    c.level.exchange(c.w);
+    work_units_ += c.work;
+  };
+  const int pre = settings_.multigrid_pre_smoothing, post = settings_.multigrid_post_smoothing;
+  if (l == n_levels() - 1) {  // coarsest: smooth only
+    for (int k = 0; k < std::max(1, pre + post); ++k) smooth();
+    return;
   }
-  for (int i = L.node_end - 1; i >= L.node_begin; --i) {
-    Conserved acc{0, 0, 0, 0, 0};
-    for (int k = L.adj_begin[i]; k < L.adj_begin[i + 1]; ++k)
-      if (L.adj_node[k] > i) neighbour(i, k, acc);
-    for (int c = 0; c < n_vars; ++c) dw[i][c] += acc[c] / diag_[i];
-  }
-  for (int i = L.node_begin; i < L.node_end; ++i)
-    for (int c = 0; c < n_vars; ++c) w_[i][c] += dw[i][c];
+  for (int k = 0; k < pre; ++k) smooth();
+  residual();
+  work_units_ += kResidualWork * c.work;
+  Coarse& d = *coarse_[l];
+  restrict_state(c.level, d.level, d.agglomeration, c.w, d.w);
+  d.level.exchange(d.w);
+  d.w_start = d.w;
+  compute_residual(d.level, d.w, inf_, first, d.ws, d.r);
+  work_units_ += kResidualWork * d.work;
+  restrict_residual(c.level, d.agglomeration, c.r, d.forcing);
+  for (int i = d.level.node_begin; i < d.level.node_end; ++i)
+    for (int k = 0; k < n_vars; ++k) d.forcing[i][k] -= d.r[i][k];
+  const int visits = settings_.multigrid_cycle == MultigridCycle::w ? 2 : 1;
+  for (int v = 0; v < visits; ++v) coarse_cycle(l + 1);
+  prolong_correction(c.level, d.agglomeration, d.w, d.w_start, c.w, prolongation_smoothing(), c.dw, c.forcing_tmp);
+  remove_normal_momentum(c.level, c.sym_vertices, c.w);
+  check();
+  c.level.exchange(c.w);
+  for (int k = 0; k < post; ++k) smooth();
 }
 
 IterationReport SteadySolver::iterate() {
-  const auto& m = *level_->mesh;
   std::copy(w_.begin(), w_.end(), w0_.begin());
-  spectral_radius(*level_, w_, lambda_);
   IterationReport rep;
   try {
     auto stage_residual = [&](int stage) {
       compute_residual(*level_, w_, inf_, ropt_, ws_, r_);
       if (settings_.smoothing > 0) smooth();
-      if (stage == 0) {
-        double sum = 0;
-        int bad = -1;
-        for (int i = level_->node_begin; i < level_->node_end; ++i) {
-          const double x = r_[i][0] / m.volume(i);
-          if (!std::isfinite(x) && bad < 0) bad = i;
-          sum += x * x;
-        }
-        if (level_->max(bad >= 0 ? 1.0 : 0.0) > 0) {
-          if (bad < 0)
-            throw DivergenceError(fmt::format("cfd solver: diverged at iteration {}: residual is not finite on "
-                                              "another rank", iteration_ + 1),
-                                  iteration_ + 1, -1);
-          const mesh::Vec3& x = m.coordinates()[bad];
-          throw DivergenceError(fmt::format("cfd solver: diverged at iteration {}: residual is not finite at node {} "
-                                            "at ({:.4g}, {:.4g}, {:.4g})",
-                                            iteration_ + 1, bad, x.x(), x.y(), x.z()),
-                                iteration_ + 1, bad);
-        }
-        rep.rho_l2 = std::sqrt(level_->sum(sum) / std::max(1.0, level_->sum(level_->node_end - level_->node_begin)));
-      }
+      if (stage == 0) rep.rho_l2 = residual_norm();
     };
-    if (settings_.scheme == TimeScheme::lusgs && !explicit_finish_) {
+    if (settings_.scheme == TimeScheme::lusgs && !explicit_finish_ && !coarse_.empty()) {
+      multigrid_cycle(rep);
+    } else if (settings_.scheme == TimeScheme::lusgs && !explicit_finish_) {
+      spectral_radius(*level_, w_, lambda_);
+      work_units_ += 1;
       stage_residual(0);
       lusgs_update();
       apply_symmetry();
       check_state(0);
       level_->exchange(w_);
     } else if (settings_.scheme == TimeScheme::rk5 || explicit_finish_) {
+      spectral_radius(*level_, w_, lambda_);
+      work_units_ += 1;
       static constexpr double alpha[5] = {0.0695, 0.1602, 0.2898, 0.5060, 1.0};
       for (int s = 0; s < 5; ++s) {
         stage_residual(s);
@@ -196,6 +345,8 @@ IterationReport SteadySolver::iterate() {
       }
     } else {
       // SSP RK3 (Shu & Osher 1988) written as convex combinations of forward Euler steps.
+      spectral_radius(*level_, w_, lambda_);
+      work_units_ += 1;
       static constexpr double c0[3] = {0.0, 0.75, 1.0 / 3.0};
       for (int s = 0; s < 3; ++s) {
         stage_residual(s);

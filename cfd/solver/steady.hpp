@@ -1,5 +1,6 @@
-// Steady state by explicit multistage Runge–Kutta with local time stepping (pseudo-time, CFL on
-// the dual volume's spectral radius), optional central implicit residual smoothing, limiter
+// Steady state by explicit multistage Runge–Kutta or LU-SGS with local time stepping (pseudo-time,
+// CFL on the dual volume's spectral radius), optional central implicit residual smoothing, FAS
+// multigrid on levels agglomerated per layer (built here from the fine level), limiter
 // freezing, divergence detection and checkpoints. The caller owns the loop:
 //   cfd::solver::SteadySolver s{level, inf, residual_options, settings};
 //   s.initialise_free_stream();
@@ -7,11 +8,13 @@
 #pragma once
 
 #include <filesystem>
+#include <memory>
 #include <span>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "cfd/solver/agglomeration.hpp"
 #include "cfd/solver/residual.hpp"
 
 namespace cfd::solver {
@@ -20,6 +23,13 @@ enum class TimeScheme : std::uint8_t {
   rk5,  ///< 5 stages, coefficients 0.0695 0.1602 0.2898 0.5060 1 (Blazek, Table 6.1, 2nd-order upwind), CFL ~ 2-3
   rk3,  ///< 3-stage SSP (Shu–Osher), CFL ~ 1
   lusgs,  ///< implicit: matrix-free LU-SGS (Jameson & Yoon 1987; Luo, Baum & Löhner 1998), CFL ~ 10-100
+};
+
+/// Multigrid cycle shape: how often a coarse level (below the first) is visited per visit of
+/// the level above it.
+enum class MultigridCycle : std::uint8_t {
+  v,  ///< once
+  w,  ///< twice
 };
 
 struct SteadySettings {
@@ -36,6 +46,18 @@ struct SteadySettings {
   /// the slab's layers); rk5 from there reaches 1e-7 but then oscillates too (measured, not cured).
   double explicit_finish_drop = 0.0;
   double explicit_cfl = 2.0;
+  /// FAS multigrid (Jameson 1983; Mavriplis 1995 for agglomerated levels): grid levels including
+  /// the fine one (1: single grid). Needs scheme = lusgs (LU-SGS smooths on every level); one
+  /// iterate() is then one cycle. Coarse levels: first-order residual, agglomerated per layer.
+  int multigrid_levels = 1;
+  MultigridCycle multigrid_cycle = MultigridCycle::v;
+  int multigrid_pre_smoothing = 1;   ///< LU-SGS iterations on a level before going coarser
+  int multigrid_post_smoothing = 1;  ///< LU-SGS iterations on a level after its coarse-grid correction
+  /// Jacobi passes of implicit averaging (eps = 1/2) on the injected coarse correction (0: plain
+  /// injection). Needed with a second-order fine residual: the steps of an injected correction
+  /// at the agglomerates' edges make MUSCL anti-diffusive (unlimited: the cycle diverges) or the
+  /// limiter chatter (the residual stalls near 5e-3).
+  int multigrid_correction_smoothing = 2;
 };
 
 /// A non-physical state (negative density or pressure, NaN): where and when.
@@ -79,6 +101,16 @@ class SteadySolver {
   double last_drop() const { return last_drop_; }
   bool converged() const { return iteration_ > 0 && last_drop_ <= settings_.residual_drop; }
   bool explicit_finish() const { return explicit_finish_; }
+  /// Work done so far, in fine-grid LU-SGS iterations (1 WU = one fine residual + sweep): every
+  /// LU-SGS iteration on level l counts n_l / n_0, a residual evaluated on its own 0.65 n_l / n_0
+  /// (its measured share of an iteration). Coarse work counts by node ratio, although a coarse
+  /// (first-order) residual is cheaper per node. Not in the checkpoint.
+  double work_units() const { return work_units_; }
+  /// Grid levels in use (1 + the coarse levels built from settings.multigrid_levels).
+  int n_levels() const { return 1 + int(coarse_.size()); }
+  /// Coarse level l = 1 .. n_levels() - 1, and the agglomeration that made it from level l - 1.
+  const Level& coarse_level(int l) const { return coarse_.at(l - 1)->level; }
+  const Agglomeration& agglomeration(int l) const { return coarse_.at(l - 1)->agglomeration; }
 
   /// Binary checkpoint: iteration, first residual, limiter state and the conservative state, so
   /// a restart continues exactly (bit for bit) where the run stopped.
@@ -91,6 +123,25 @@ class SteadySolver {
   void smooth();
   void apply_symmetry();
   void check_state(int stage) const;
+  /// One fine-level LU-SGS iteration; report: fill rep from its residual (the cycle's first).
+  void fine_smoothing(IterationReport* rep);
+  /// The rho residual's L2 over the owned nodes (DivergenceError if not finite).
+  double residual_norm() const;
+  void multigrid_cycle(IterationReport& rep);
+  void coarse_cycle(int l);  ///< FAS on coarse level l with its state and forcing set
+  ProlongationSmoothing prolongation_smoothing() const;
+
+  /// A coarse level and what the cycle keeps on it.
+  struct Coarse {
+    Coarse(Agglomeration a, Level l) : agglomeration(std::move(a)), level(std::move(l)) {}
+    Agglomeration agglomeration;  ///< from the level above
+    Level level;
+    Workspace ws;
+    std::vector<Conserved> w, w_start, r, forcing, dw, forcing_tmp;
+    std::vector<double> lambda, edge_lambda, diag;
+    std::vector<int> sym_vertices;
+    double work = 0;  ///< owned nodes / owned fine nodes (all ranks)
+  };
 
   const Level* level_;
   FreeStream inf_;
@@ -103,6 +154,8 @@ class SteadySolver {
   bool explicit_finish_ = false;  ///< switched from LU-SGS to rk5 (sticky; in the checkpoint)
   int iteration_ = 0;
   double first_ = 0, last_drop_ = 1;
+  double work_units_ = 0;
+  std::vector<std::unique_ptr<Coarse>> coarse_;
 };
 
 }  // namespace cfd::solver

@@ -190,7 +190,9 @@ CfdCase read_case(const std::string& path, const toml::table& root) {
   // ---- solver ----
   const Table s = sub("solver");
   s.only({"scheme", "cfl", "order", "limiter", "limiter_k", "freeze_limiter_drop", "entropy_fix", "smoothing",
-          "lusgs_omega", "explicit_finish_drop", "explicit_cfl", "max_iterations", "residual_drop", "checkpoint_every", "print_every"});
+          "lusgs_omega", "explicit_finish_drop", "explicit_cfl", "max_iterations", "residual_drop", "checkpoint_every", "print_every",
+          "multigrid_levels", "multigrid_cycle", "multigrid_pre_smoothing", "multigrid_post_smoothing",
+          "multigrid_correction_smoothing"});
   const std::string scheme = s.string("scheme", "lusgs");
   if (scheme == "lusgs") c.steady.scheme = cs::TimeScheme::lusgs;
   else if (scheme == "rk5") c.steady.scheme = cs::TimeScheme::rk5;
@@ -222,6 +224,18 @@ CfdCase read_case(const std::string& path, const toml::table& root) {
   c.steady.max_iterations = int(s.integer("max_iterations", 20000, 1, 100'000'000));
   c.steady.residual_drop = s.positive("residual_drop", 1e-8);
   if (c.steady.residual_drop >= 1) s.fail("residual_drop", "must be < 1 (a drop of the density residual from its first value)");
+  c.steady.multigrid_levels = int(s.integer("multigrid_levels", 1, 1, 4));
+  if (c.steady.multigrid_levels > 1 && c.steady.scheme != cs::TimeScheme::lusgs)
+    s.fail("multigrid_levels", "only for scheme = \"lusgs\" (LU-SGS smooths on every level)");
+  const std::string cycle = s.string("multigrid_cycle", "v");
+  if (cycle == "v") c.steady.multigrid_cycle = cs::MultigridCycle::v;
+  else if (cycle == "w") c.steady.multigrid_cycle = cs::MultigridCycle::w;
+  else s.fail("multigrid_cycle", fmt::format("unknown cycle \"{}\" (expected \"v\" or \"w\")", cycle));
+  c.steady.multigrid_pre_smoothing = int(s.integer("multigrid_pre_smoothing", 1, 0, 10));
+  c.steady.multigrid_post_smoothing = int(s.integer("multigrid_post_smoothing", 1, 0, 10));
+  if (c.steady.multigrid_pre_smoothing + c.steady.multigrid_post_smoothing == 0)
+    s.fail("multigrid_post_smoothing", "pre + post smoothing must be >= 1");
+  c.steady.multigrid_correction_smoothing = int(s.integer("multigrid_correction_smoothing", 2, 0, 10));
   c.checkpoint_every = int(s.integer("checkpoint_every", 500, 1, 100'000'000));
   c.print_every = int(s.integer("print_every", 100, 1, 100'000'000));
 
