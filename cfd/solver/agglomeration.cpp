@@ -21,7 +21,7 @@ std::vector<int> node_layers(const Level& L) {
 
 }  // namespace
 
-Agglomeration agglomerate(const Level& fine) {
+Agglomeration agglomerate(const Level& fine, std::span<const std::uint8_t> fine_class) {
   const auto& lb = fine.layer_begin;
   const int n_layers = int(lb.size()) - 1;
   if (n_layers < 1 || lb.back() != fine.n_nodes())
@@ -38,16 +38,29 @@ Agglomeration agglomerate(const Level& fine) {
   // that hold flow nodes only (past a tip the section's inside adds edges between surface nodes
   // across the section, which are not neighbours through the flow); inside-inside edges from the
   // others; flow-inside edges are dropped (the two kinds agglomerate apart).
-  // Boundary class of each template node (wall, far field, neither; symmetry does not count:
-  // it is every node of a slab): agglomerates never mix classes, so a wall agglomerate is a
-  // strip of the wall (Lassaline & Zingg), and a coarse wall flux acts on wall nodes only.
+  // Boundary class of each template node: 1 on the section's surface, 2 on the far-field
+  // cylinder, 0 elsewhere. Agglomerates never mix classes, so a wall agglomerate is a strip of
+  // the wall (Lassaline & Zingg) and a coarse wall flux acts on wall nodes only (mixing wall and
+  // interior nodes made the 2-level cycle diverge at the suction peak). Only faces between two
+  // layers count (the slab's symmetry planes, a wing's end plane and tip cap are in one layer),
+  // and past the tip the surface ring is where the flow touches the inside nodes: the classes,
+  // and so the agglomerates, are then the same whichever layers a rank holds.
   std::vector<std::uint8_t> cls(size, 0);
-  {
-    const auto bv = fine.boundary_vertices();
-    for (const mesh::BoundaryVertex& b : bv) {
-      if (b.marker == mesh::Marker::symmetry) continue;
-      const std::uint8_t c = b.marker == mesh::Marker::wall ? 1 : 2;
-      cls[local(b.node)] = std::max(cls[local(b.node)], c);
+  if (!fine_class.empty()) {
+    for (int v = 0; v < fine.n_nodes(); ++v) cls[local(v)] = std::max(cls[local(v)], fine_class[v]);
+  } else if (fine.mesh) {
+    for (const mesh::BoundaryFace& f : fine.mesh->topology().boundary_faces) {
+      if (f.marker == mesh::Marker::symmetry) continue;
+      bool side = false;
+      for (int k = 1; k < f.vertex_count(); ++k) side = side || layer[f.nodes[k]] != layer[f.nodes[0]];
+      if (!side) continue;
+      const std::uint8_t c = f.marker == mesh::Marker::wall ? 1 : 2;
+      for (int k = 0; k < f.vertex_count(); ++k) cls[local(f.nodes[k])] = std::max(cls[local(f.nodes[k])], c);
+    }
+    for (const mesh::Edge& e : fine.edges()) {
+      if (layer[e.n0] != layer[e.n1]) continue;
+      const int a = local(e.n0), b = local(e.n1);
+      if ((a < n_fluid) != (b < n_fluid)) cls[a < n_fluid ? a : b] = std::max<std::uint8_t>(cls[a < n_fluid ? a : b], 1);
     }
   }
   std::vector<std::pair<int, int>> tedges;
@@ -144,6 +157,8 @@ Agglomeration agglomerate(const Level& fine) {
   agg.n_coarse = agg.coarse_layer_begin.back();
   agg.coarse_of.resize(fine.n_nodes());
   for (int v = 0; v < fine.n_nodes(); ++v) agg.coarse_of[v] = agg.coarse_layer_begin[layer[v]] + group[local(v)];
+  agg.coarse_class.assign(agg.n_coarse, 0);
+  for (int v = 0; v < fine.n_nodes(); ++v) agg.coarse_class[agg.coarse_of[v]] = cls[local(v)];
   return agg;
 }
 

@@ -9,6 +9,7 @@
 //   B_(I, marker) = sum of the fine boundary areas of that marker,   x_I = sum V_i x_i / V_I.
 #pragma once
 
+#include <cstdint>
 #include <span>
 #include <vector>
 
@@ -25,14 +26,19 @@ struct Agglomeration {
   /// Agglomerates per layer template (flow ones first, then those of the section's inside, which
   /// only the layers past a wing tip hold).
   int n_template_flow = 0, n_template_all = 0;
+  std::vector<std::uint8_t> coarse_class;  ///< boundary class of every coarse node (0 interior, 1 surface, 2 far field)
   double ratio() const { return n_coarse > 0 ? double(coarse_of.size()) / n_coarse : 0.0; }  ///< fine / coarse nodes
 };
 
 /// The agglomeration of fine (any level), the same in every layer. Within a layer a node joins
-/// only nodes it shares an in-layer edge with; the nodes inside the section (local ids past the
-/// smallest layer's size: the layers past a tip) form agglomerates of their own. Isolated
-/// single nodes join their smallest neighbouring agglomerate.
-Agglomeration agglomerate(const Level& fine);
+/// only nodes of its boundary class (surface, far field, neither) it shares an in-layer edge
+/// with; the nodes inside the section (local ids past the smallest layer's size: the layers past
+/// a tip) form agglomerates of their own. Single nodes join their smallest neighbouring
+/// agglomerate. fine_class: the classes of fine's nodes (a coarse level: the previous
+/// agglomeration's coarse_class); empty on the fine level (found from the mesh's boundary faces).
+/// Limit: with MPI, a rank whose layers (halo included) all lie past a wing tip finds no flow-only
+/// layer and would agglomerate differently; a slab, and a wing up to two layers past the tip, are fine.
+Agglomeration agglomerate(const Level& fine, std::span<const std::uint8_t> fine_class = {});
 
 /// The coarse level of an agglomeration: metrics summed from fine's current metrics (call again
 /// after the mesh moved), boundary kinds from fine's, owned nodes = the coarse nodes of fine's

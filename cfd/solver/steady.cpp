@@ -119,7 +119,7 @@ SteadySolver::SteadySolver(const Level& level, const FreeStream& inf, const Resi
   const double fine_owned = level.sum(level.node_end - level.node_begin);
   for (int l = 1; l < settings.multigrid_levels; ++l) {
     const Level& above = l == 1 ? level : coarse_.back()->level;
-    Agglomeration agg = agglomerate(above);
+    Agglomeration agg = l == 1 ? agglomerate(above) : agglomerate(above, coarse_.back()->agglomeration.coarse_class);
     const int n_layers = int(above.layer_begin.size()) - 1;
     if (agg.n_coarse >= above.n_nodes() || agg.n_coarse < 8 * n_layers) break;
     Level lc = cfd::solver::coarse_level(above, agg);

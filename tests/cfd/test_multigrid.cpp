@@ -110,7 +110,7 @@ TEST_CASE("cfd-multigrid: agglomerated levels conserve volume, close, and keep t
     for (double v : fine.volumes()) total += v;
     for (int l = 1; l <= 3; ++l) {
       const solver::Level& above = levels.back();
-      aggs.push_back(solver::agglomerate(above));
+      aggs.push_back(l == 1 ? solver::agglomerate(above) : solver::agglomerate(above, aggs.back().coarse_class));
       const solver::Agglomeration& a = aggs.back();
       levels.push_back(solver::coarse_level(above, a));
       const solver::Level& c = levels.back();
