@@ -24,6 +24,9 @@ list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
 find_package(NLopt REQUIRED)
 find_package(Ipopt REQUIRED)
 
+# MPI for `mpiexec -n N aerobif cfd` (cfd/parallel); without it aerobif runs cfd on one rank.
+option(AEROBIF_WITH_MPI "Run aerobif cfd on MPI ranks when Open MPI is found" ON)
+
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 
 enable_testing()

@@ -2,6 +2,7 @@
 # never on continuation/ or models/ (tests/check_deps.sh).
 add_subdirectory(mesh)
 add_subdirectory(solver)
+add_subdirectory(parallel)
 add_executable(cfd_mesh_example examples/mesh_wing.cpp)
 target_link_libraries(cfd_mesh_example PRIVATE cfd_mesh)
 set_target_properties(cfd_mesh_example PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/examples)

@@ -25,7 +25,7 @@ aerobif_test_area(integration models cont_core)
 aerobif_test_area(tools aerobif_lib)
 aerobif_test_area(integrate cont_integrate models)
 aerobif_test_area(optimize aerobif_lib)
-aerobif_test_area(cfd cfd_mesh cfd_solver nlohmann_json::nlohmann_json)
+aerobif_test_area(cfd cfd_mesh cfd_solver cfd_parallel nlohmann_json::nlohmann_json)
 
 # Dependency rule: models/ and cfd/ never include the continuation engine.
 add_test(NAME "deps: models and cfd do not include cont"

@@ -3,7 +3,7 @@ file(GLOB AEROBIF_LIB_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/aero
 list(FILTER AEROBIF_LIB_SOURCES EXCLUDE REGEX ".*/main\\.cpp$")
 add_library(aerobif_lib STATIC ${AEROBIF_LIB_SOURCES})
 target_include_directories(aerobif_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(aerobif_lib PUBLIC cont_core cont_integrate models cfd_solver fmt::fmt tomlplusplus::tomlplusplus
+target_link_libraries(aerobif_lib PUBLIC cont_core cont_integrate models cfd_solver cfd_parallel fmt::fmt tomlplusplus::tomlplusplus
                       nlohmann_json::nlohmann_json CLI11::CLI11 NLopt::nlopt Ipopt::Ipopt)
 target_compile_definitions(aerobif_lib PUBLIC AEROBIF_VERSION="${PROJECT_VERSION}"
                            AEROBIF_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -2,6 +2,7 @@
 
 #include <fmt/core.h>
 
+#include <algorithm>
 #include <cmath>
 
 namespace cfd::mesh {
@@ -23,6 +24,13 @@ std::vector<int> partition_layers(const MeshTopology& t, int n_ranks) {
     first[r] = k;
   }
   return first;
+}
+
+LayerRange held_layers(const MeshTopology& t, const std::vector<int>& first, int rank, int depth) {
+  const int n_layers = static_cast<int>(t.layer_begin.size()) - 1;
+  LayerRange r{std::max(0, first[rank] - depth), std::min(n_layers, first[rank + 1] + depth)};
+  if (t.tip_layer >= 0 && r.last - 1 == t.tip_layer && r.last < n_layers) ++r.last;
+  return r;
 }
 
 }  // namespace cfd::mesh

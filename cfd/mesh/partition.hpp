@@ -13,4 +13,14 @@ namespace cfd::mesh {
 /// nodes). MeshError if there are fewer layers than ranks.
 std::vector<int> partition_layers(const MeshTopology& topology, int n_ranks);
 
+/// The layers rank r holds: its own [first[r], first[r + 1]) plus `depth` halo layers on each side
+/// (fewer at the root and the far end). Where the range would end on the tip layer it takes one
+/// more: the section's inside nodes on the tip layer have cells only above it (below is the tip
+/// cap), so ending there would leave them without a control volume. Every rank computes every
+/// rank's range with this rule, so neighbours agree on what they send each other.
+struct LayerRange {
+  int first, last;  ///< [first, last)
+};
+LayerRange held_layers(const MeshTopology& topology, const std::vector<int>& first, int rank, int depth);
+
 }  // namespace cfd::mesh

@@ -52,6 +52,7 @@ struct MeshTopology {
   std::vector<int> layer_begin;  ///< nodes of layer k: [layer_begin[k], layer_begin[k + 1]) (contiguous per layer, for MPI)
   std::vector<double> layer_y;   ///< span position of layer k [m]
   int tip_layer = -1;            ///< layer at the tip (-1: no tip, a quasi-2D slab)
+  int first_global_layer = 0;    ///< layer k here is layer first_global_layer + k of the whole mesh (an MPI rank's part)
   std::vector<int> node_layer;   ///< layer of node v
   std::vector<int> node_local;   ///< id of node v in the layer template
 

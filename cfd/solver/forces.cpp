@@ -26,6 +26,7 @@ Forces compute_forces(const Level& level, std::span<const Conserved> w, const Fr
   for (std::size_t v = 0; v < bv.size(); ++v) {
     if (bv[v].marker != mesh::Marker::wall) continue;
     const int i = bv[v].node;
+    if (i < level.node_begin || i >= level.node_end) continue;  // a halo node: its owner counts it
     // p - p_inf: a closed body feels no net force from a uniform pressure, and the open quasi-2D
     // slab then needs no correction in x and z either.
     const mesh::Vec3 f = (pressure(w[i]) - inf.p()) * m.boundary_area(int(v));
@@ -40,6 +41,8 @@ Forces compute_forces(const Level& level, std::span<const Conserved> w, const Fr
     a.xmin = std::min(a.xmin, x[i].x());
     a.xmax = std::max(a.xmax, x[i].x());
   }
+  for (int k = 0; k < 3; ++k) out.force[k] = level.sum(out.force[k]);
+  my = level.sum(my);
   const double q = inf.dynamic_pressure();
   out.CL = out.force.dot(lift_dir) / (q * ref.area);
   out.CD = out.force.dot(drag_dir) / (q * ref.area);
@@ -51,7 +54,7 @@ Forces compute_forces(const Level& level, std::span<const Conserved> w, const Fr
     const double hi = k + 1 < n_layers ? 0.5 * (y + t.layer_y[k + 1]) : y;
     // The tip layer's strip ends at the tip.
     const double width = (k == t.tip_layer) ? y - lo : hi - lo;
-    SpanStation s{.layer = k, .y = y, .width = width, .chord = layer[k].xmax - layer[k].xmin};
+    SpanStation s{.layer = t.first_global_layer + k, .y = y, .width = width, .chord = layer[k].xmax - layer[k].xmin};
     const double norm = q * s.chord * s.width;
     if (norm > 0) {
       s.cl = layer[k].f.dot(lift_dir) / norm;

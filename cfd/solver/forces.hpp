@@ -28,9 +28,10 @@ struct SpanStation {
 struct Forces {
   double CL = 0, CD = 0, CM = 0;  ///< lift (normal to u_inf in x-z), drag (along u_inf), pitching moment (nose up +, about +y)
   mesh::Vec3 force{0, 0, 0};      ///< (p - p_inf) integrated, non-dimensional [rho_inf a_inf^2 m^2]
-  std::vector<SpanStation> span;  ///< per layer that has wall nodes, root to tip
+  std::vector<SpanStation> span;  ///< per layer that has owned wall nodes, root to tip (an MPI rank: its layers only)
 };
 
+/// Over the level's owned nodes, the totals summed over all ranks (collective with MPI).
 Forces compute_forces(const Level& level, std::span<const Conserved> w, const FreeStream& inf, const ForceReference& ref);
 
 /// Pressure coefficient (p - p_inf) / q_inf.

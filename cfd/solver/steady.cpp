@@ -3,15 +3,11 @@
 #include <fmt/core.h>
 
 #include <cmath>
-#include <cstring>
-#include <fstream>
 #include <stdexcept>
 
 namespace cfd::solver {
 
 namespace {
-
-constexpr char kMagic[] = "aerobif-cfd-checkpoint-2";
 
 /// Cost of a residual evaluated on its own, in LU-SGS iterations (residual + sweeps) of the same
 /// level: 4.6 ms of 7.0 ms on the CI slab (cfd_solver_bench, second order).
@@ -376,52 +372,38 @@ IterationReport SteadySolver::iterate() {
   return rep;
 }
 
-void SteadySolver::write_checkpoint(const std::filesystem::path& file) const {
-  const std::filesystem::path tmp = file.string() + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary);
-    if (!out) throw CheckpointError(fmt::format("cfd solver: {}: cannot write the checkpoint", file.string()));
-    const std::int64_t head[6] = {std::int64_t(w_.size()), iteration_, ws_.limiter_frozen, ws_.phi_valid, n_vars,
-                                  explicit_finish_};
-    const double values[4] = {first_, last_drop_, inf_.mach, inf_.alpha_deg};
-    out.write(kMagic, sizeof kMagic);
-    out.write(reinterpret_cast<const char*>(head), sizeof head);
-    out.write(reinterpret_cast<const char*>(values), sizeof values);
-    out.write(reinterpret_cast<const char*>(w_.data()), std::streamsize(w_.size() * sizeof(Conserved)));
-    out.write(reinterpret_cast<const char*>(ws_.phi.data()), std::streamsize(ws_.phi.size() * sizeof(Primitive)));
-    if (!out) throw CheckpointError(fmt::format("cfd solver: {}: write failed", file.string()));
-  }
-  std::filesystem::rename(tmp, file);  // a reader never sees half a checkpoint
+CheckpointData SteadySolver::checkpoint() const {
+  CheckpointData d;
+  d.iteration = iteration_;
+  d.limiter_frozen = ws_.limiter_frozen;
+  d.phi_valid = ws_.phi_valid;
+  d.explicit_finish = explicit_finish_;
+  d.first_residual = first_;
+  d.last_drop = last_drop_;
+  d.mach = inf_.mach;
+  d.alpha_deg = inf_.alpha_deg;
+  d.w = w_;
+  d.phi = ws_.phi;
+  return d;
 }
 
+void SteadySolver::restore(CheckpointData d) {
+  if (d.w.size() != w_.size() || d.phi.size() != w_.size())
+    throw CheckpointError(fmt::format("checkpoint has {} nodes, the mesh has {}", d.w.size(), w_.size()));
+  w_ = std::move(d.w);
+  ws_.phi = std::move(d.phi);
+  iteration_ = int(d.iteration);
+  ws_.limiter_frozen = d.limiter_frozen;
+  ws_.phi_valid = d.phi_valid;
+  explicit_finish_ = d.explicit_finish;
+  first_ = d.first_residual;
+  last_drop_ = d.last_drop;
+}
+
+void SteadySolver::write_checkpoint(const std::filesystem::path& file) const { write_checkpoint_file(file, checkpoint()); }
+
 void SteadySolver::read_checkpoint(const std::filesystem::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in) throw CheckpointError(fmt::format("{}: cannot open the checkpoint", file.string()));
-  char magic[sizeof kMagic] = {};
-  in.read(magic, sizeof magic);
-  if (!in || std::memcmp(magic, kMagic, sizeof kMagic) != 0)
-    throw CheckpointError(fmt::format("{}: not an aerobif cfd checkpoint", file.string()));
-  std::int64_t head[6];
-  double values[4];
-  in.read(reinterpret_cast<char*>(head), sizeof head);
-  in.read(reinterpret_cast<char*>(values), sizeof values);
-  if (!in || head[4] != n_vars)
-    throw CheckpointError(fmt::format("{}: truncated checkpoint header", file.string()));
-  if (head[0] != std::int64_t(w_.size()))
-    throw CheckpointError(fmt::format("{}: checkpoint has {} nodes, the mesh has {}", file.string(), head[0], w_.size()));
-  std::vector<Conserved> w(w_.size());
-  std::vector<Primitive> phi(w_.size());
-  in.read(reinterpret_cast<char*>(w.data()), std::streamsize(w.size() * sizeof(Conserved)));
-  in.read(reinterpret_cast<char*>(phi.data()), std::streamsize(phi.size() * sizeof(Primitive)));
-  if (!in) throw CheckpointError(fmt::format("{}: truncated checkpoint", file.string()));
-  w_ = std::move(w);
-  ws_.phi = std::move(phi);
-  iteration_ = int(head[1]);
-  ws_.limiter_frozen = head[2] != 0;
-  ws_.phi_valid = head[3] != 0;
-  explicit_finish_ = head[5] != 0;
-  first_ = values[0];
-  last_drop_ = values[1];
+  restore(read_checkpoint_file(file, std::int64_t(w_.size())));
 }
 
 }  // namespace cfd::solver

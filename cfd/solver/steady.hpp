@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "cfd/solver/checkpoint.hpp"
 #include "cfd/solver/agglomeration.hpp"
 #include "cfd/solver/residual.hpp"
 
@@ -68,12 +69,6 @@ class DivergenceError : public std::runtime_error {
   int iteration, node;
 };
 
-/// The state file could not be read or does not fit the mesh.
-class CheckpointError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
-
 struct IterationReport {
   int iteration = 0;      ///< 1-based count of iterations done
   double rho_l2 = 0;      ///< sqrt(mean_i (R_rho,i / V_i)^2) at the start of the iteration
@@ -116,6 +111,9 @@ class SteadySolver {
   /// a restart continues exactly (bit for bit) where the run stopped.
   void write_checkpoint(const std::filesystem::path& file) const;
   void read_checkpoint(const std::filesystem::path& file);
+  /// The same as data (an MPI run gathers the ranks' nodes into one file and gives each its part).
+  CheckpointData checkpoint() const;
+  void restore(CheckpointData data);
 
  private:
   void update_stage(double alpha, std::span<const Conserved> w0);

@@ -10,12 +10,19 @@
 #include <fmt/format.h>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <cstring>
+#include <memory>
+#include <optional>
 #include <sstream>
+#include <type_traits>
 
 #include "aerobif/cfd_case.hpp"
 #include "aerobif/input_error.hpp"
 #include "aerobif/output_files.hpp"
 #include "aerobif/version.hpp"
+#include "cfd/mesh/partition.hpp"
+#include "cfd/mesh/submesh.hpp"
+#include "cfd/parallel/ranks.hpp"
 #include "cfd/solver/forces.hpp"
 #include "cfd/solver/output.hpp"
 
@@ -25,6 +32,7 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 namespace cm = cfd::mesh;
 namespace cs = cfd::solver;
+namespace cp = cfd::parallel;
 
 std::atomic<bool> g_interrupted{false};
 extern "C" void on_sigint_cfd(int) { g_interrupted = true; }
@@ -37,9 +45,49 @@ json span_json(const cs::Forces& f) {
   return a;
 }
 
+/// Rank 0 gets the owned nodes of every rank in global order (ranks own ascending layer ranges).
+template <class T>
+std::vector<T> gather_owned(const std::vector<T>& local, const cs::Level& level) {
+  const auto* p = reinterpret_cast<const std::byte*>(local.data() + level.node_begin);
+  const std::vector<std::byte> all = cp::gather_to_root({p, std::size_t(level.node_end - level.node_begin) * sizeof(T)});
+  std::vector<T> out(all.size() / sizeof(T));
+  std::memcpy(out.data(), all.data(), all.size());
+  return out;
+}
+
+/// The span stations of all ranks on rank 0 (each layer is owned by one rank).
+void gather_span(cs::Forces& f) {
+  static_assert(std::is_trivially_copyable_v<cs::SpanStation>);
+  const auto* p = reinterpret_cast<const std::byte*>(f.span.data());
+  const std::vector<std::byte> all = cp::gather_to_root({p, f.span.size() * sizeof(cs::SpanStation)});
+  f.span.resize(all.size() / sizeof(cs::SpanStation));
+  std::memcpy(f.span.data(), all.data(), all.size());
+}
+
+/// Peak resident memory of this process (VmHWM) [bytes]; 0 where /proc is not there.
+double peak_memory_bytes() {
+  std::ifstream in("/proc/self/status");
+  for (std::string line; std::getline(in, line);)
+    if (line.rfind("VmHWM:", 0) == 0) return 1024.0 * std::stod(line.substr(6));
+  return 0;
+}
+
+/// A rank's part of the mesh: its layers plus `halo_depth` layers of each neighbour.
+struct RankPart {
+  static constexpr int halo_depth = 2;  // gradients and limiter of the nearest halo layer need the next one
+  std::vector<int> first;               // partition: layers first[r] .. first[r + 1] - 1 on rank r
+  std::optional<cm::LayerRangeMesh> range;
+  std::optional<cm::EdgeMesh> mesh;     // the part's mesh (only with more than one rank)
+  int send_below = 0, send_above = 0;   // owned layers copied into the neighbours' halos
+};
+
 }  // namespace
 
-int run_cfd(const CfdOptions& opt) {
+namespace {
+
+int run_cfd_on_ranks(const CfdOptions& opt) {
+  const int rank = cp::rank(), n_ranks = cp::size();
+  const bool root = rank == 0;
   const std::string& path = opt.case_file;
   std::string resolved;
   const CfdCase c = load_cfd_case(path, opt.set, &resolved);
@@ -58,29 +106,106 @@ int run_cfd(const CfdOptions& opt) {
     throw InputError(path, "cfd.mesh", e.what());
   }
   const double t_mesh = seconds();
-  const cm::EdgeMesh& mesh = built->mesh;
-  fs::create_directories(dir);
-  write_atomically(dir / "case.toml", resolved);
+  const cm::EdgeMesh& global_mesh = built->mesh;
+  const cm::MeshTopology& global_topology = global_mesh.topology();
+  const int n_layers = int(global_topology.layer_begin.size()) - 1;
 
-  const cs::Level level(mesh);
+  // Every rank meshes the whole wing (Gmsh in its own temporary directory) and keeps its layers.
+  RankPart part;
+  part.first = {0, n_layers};
+  if (n_ranks > 1) {
+    double h = 0;
+    for (const cm::Vec3& x : global_mesh.coordinates()) h += x.x() + 2 * x.y() + 3 * x.z();
+    if (cp::max_over_ranks(h) != -cp::max_over_ranks(-h))
+      throw InputError(path, "cfd.mesh", "the ranks built different meshes (Gmsh not deterministic here?)");
+    try {
+      part.first = cm::partition_layers(global_topology, n_ranks);
+    } catch (const cm::MeshError& e) {
+      throw InputError(path, "cfd.mesh", fmt::format("{} on {} ranks", e.what(), n_ranks));
+    }
+    // Every rank checks every rank, so all refuse alike (none is left waiting for another).
+    std::vector<cm::LayerRange> held(n_ranks);
+    for (int r = 0; r < n_ranks; ++r) held[r] = cm::held_layers(global_topology, part.first, r, RankPart::halo_depth);
+    for (int r = 0; r < n_ranks; ++r) {
+      const int owned = part.first[r + 1] - part.first[r];
+      const int need = std::max({RankPart::halo_depth, r > 0 ? held[r - 1].last - part.first[r] : 0,
+                                 r + 1 < n_ranks ? part.first[r + 1] - held[r + 1].first : 0});
+      if (owned < need)
+        throw InputError(path, "cfd.mesh",
+                         fmt::format("{} layers on {} ranks: rank {} gets {} layer(s), its neighbours' halos need at "
+                                     "least {} (use fewer ranks or more layers)",
+                                     n_layers, n_ranks, r, owned, need));
+    }
+    part.range.emplace(cm::extract_layers(global_topology, global_mesh.coordinates(), held[rank].first, held[rank].last));
+    // What the neighbours hold of this rank's layers.
+    part.send_below = rank > 0 ? held[rank - 1].last - part.first[rank] : 0;
+    part.send_above = rank + 1 < n_ranks ? part.first[rank + 1] - held[rank + 1].first : 0;
+    part.mesh.emplace(part.range->topology, part.range->coordinates);
+  }
+  const cm::EdgeMesh& mesh = n_ranks > 1 ? *part.mesh : global_mesh;
+  if (root) {
+    fs::create_directories(dir);
+    write_atomically(dir / "case.toml", resolved);
+  }
+
+  cs::Level level(mesh);
+  std::unique_ptr<cs::Halo> halo;
+  int first_node = 0;  // global id of local node 0
+  if (n_ranks > 1) {
+    const auto& lb = mesh.topology().layer_begin;
+    const int own0 = part.first[rank] - part.range->first_layer, own1 = part.first[rank + 1] - part.range->first_layer;
+    level.node_begin = lb[own0];
+    level.node_end = lb[own1];
+    halo = cp::make_layer_halo(lb, own0, own1, part.send_below, part.send_above);
+    level.halo = halo.get();
+    first_node = part.range->first_node;
+  }
+  // Rank 0 writes the files of the whole mesh: the states are gathered onto its global level.
+  std::optional<cs::Level> global_level;
+  if (root && n_ranks > 1) global_level.emplace(global_mesh);
+  const cs::Level& output_level = global_level ? *global_level : level;
+
   cs::SteadySolver solver(level, c.inf, c.residual, c.steady);
   solver.initialise_free_stream();
   if (opt.restart) {
     try {
-      solver.read_checkpoint(checkpoint);
+      cs::CheckpointData d = cs::read_checkpoint_file(checkpoint, global_mesh.n_nodes());
+      if (n_ranks > 1) {  // this rank's layers (halo included) out of the global file
+        d.w = std::vector<cs::Conserved>(d.w.begin() + first_node, d.w.begin() + first_node + mesh.n_nodes());
+        d.phi = std::vector<cs::Primitive>(d.phi.begin() + first_node, d.phi.begin() + first_node + mesh.n_nodes());
+      }
+      solver.restore(std::move(d));
     } catch (const cs::CheckpointError& e) {
       throw InputError(checkpoint.string(), "--restart", e.what());
     }
   }
-  if (!opt.quiet)
-    fmt::print("{}: {} nodes, {} edges ({} layers), mesh {:.2f} s; M = {}, alpha = {} deg{}\n", c.name, mesh.n_nodes(),
-               mesh.edges().size(), mesh.topology().layer_begin.size() - 1, t_mesh, c.inf.mach, c.inf.alpha_deg,
+  auto save_checkpoint = [&] {
+    cs::CheckpointData d = solver.checkpoint();
+    if (n_ranks > 1) {
+      d.w = gather_owned(d.w, level);
+      d.phi = gather_owned(d.phi, level);
+    }
+    if (!root) return;
+    try {
+      cs::write_checkpoint_file(checkpoint, d);
+    } catch (const std::exception& e) {
+      fmt::print(stderr, "aerobif cfd: {}\n", e.what());
+      cp::abort_all(exit_internal);
+    }
+  };
+  if (!opt.quiet && root)
+    fmt::print("{}: {} nodes, {} edges ({} layers{}), mesh {:.2f} s; M = {}, alpha = {} deg{}\n", c.name,
+               global_mesh.n_nodes(), global_mesh.edges().size(), n_layers,
+               n_ranks > 1 ? fmt::format(" on {} ranks", n_ranks) : "", t_mesh, c.inf.mach, c.inf.alpha_deg,
                opt.restart ? fmt::format(", restarted at iteration {}", solver.iteration()) : "");
 
   const bool append = opt.restart && fs::exists(dir / "history.csv");
-  std::ofstream hist(dir / "history.csv", append ? std::ios::app : std::ios::trunc);
-  if (!hist) throw InputError((dir / "history.csv").string(), "--out", "cannot write");
-  if (!append) hist << "iteration,rho_l2,drop,CL,CD,CM,seconds\n";
+  std::ofstream hist;
+  if (root) {
+    hist.open(dir / "history.csv", append ? std::ios::app : std::ios::trunc);
+    if (!hist) throw InputError((dir / "history.csv").string(), "--out", "cannot write");
+    if (!append) hist << "iteration,rho_l2,drop,CL,CD,CM,seconds\n";
+  }
 
   g_interrupted = false;
   std::signal(SIGINT, on_sigint_cfd);
@@ -96,7 +221,7 @@ int run_cfd(const CfdOptions& opt) {
       status = exit_partial;
       break;
     }
-    if (g_interrupted) {
+    if (cp::max_over_ranks(g_interrupted ? 1.0 : 0.0) > 0) {
       stop_reason = fmt::format("interrupted at iteration {}", solver.iteration());
       status = exit_partial;
       break;
@@ -108,12 +233,18 @@ int run_cfd(const CfdOptions& opt) {
       stop_reason = fmt::format("{}; the last good checkpoint is kept ({})", e.what(),
                                 fs::exists(checkpoint) ? checkpoint.string() : "none written yet");
       status = exit_partial;
-      hist.flush();
       std::signal(SIGINT, SIG_DFL);
-      fmt::print(stderr, "aerobif cfd: {}\n", stop_reason);
+      if (root) {
+        hist.flush();
+        fmt::print(stderr, "aerobif cfd: {}\n", stop_reason);
+      }
       return status;
     }
     forces = cs::compute_forces(level, solver.state(), c.inf, c.ref);
+    if (!root) {
+      if (rep.iteration % c.checkpoint_every == 0) save_checkpoint();
+      continue;
+    }
     hist << fmt::format("{},{:.9e},{:.9e},{:.9g},{:.9g},{:.9g},{:.4f}\n", rep.iteration, rep.rho_l2, rep.drop, forces.CL,
                         forces.CD, forces.CM, seconds() - t_solve0);
     hist.flush();
@@ -121,13 +252,22 @@ int run_cfd(const CfdOptions& opt) {
       fmt::print("  {:6d}  rho L2 {:.3e}  drop {:.3e}  CL {:.5f}  CD {:.5f}  CM {:.5f}{}\n", rep.iteration, rep.rho_l2,
                  rep.drop, forces.CL, forces.CD, forces.CM, rep.limiter_frozen ? "  (limiter frozen)" : "");
     if (!opt.quiet) std::fflush(stdout);
-    if (rep.iteration % c.checkpoint_every == 0) solver.write_checkpoint(checkpoint);
+    if (rep.iteration % c.checkpoint_every == 0) save_checkpoint();
   }
   std::signal(SIGINT, SIG_DFL);
   const double t_solve = seconds() - t_solve0;
-  solver.write_checkpoint(checkpoint);
-  cs::write_surface_cp(dir / "surface_cp.csv", level, solver.state(), c.inf);
-  cs::write_solution_vtu(dir / "solution.vtu", level, solver.state(), c.inf);
+  save_checkpoint();
+  // Memory: the sum over ranks, and the largest rank (rank 0 also holds the whole mesh to write it).
+  const double mem = peak_memory_bytes(), mem_sum = cp::sum_over_ranks(mem), mem_max = cp::max_over_ranks(mem);
+  std::vector<cs::Conserved> w_out;
+  if (n_ranks > 1) {
+    w_out = gather_owned(std::vector<cs::Conserved>(solver.state().begin(), solver.state().end()), level);
+    gather_span(forces);
+  }
+  if (!root) return status;
+  const std::span<const cs::Conserved> w_all = n_ranks > 1 ? std::span<const cs::Conserved>(w_out) : solver.state();
+  cs::write_surface_cp(dir / "surface_cp.csv", output_level, w_all, c.inf);
+  cs::write_solution_vtu(dir / "solution.vtu", output_level, w_all, c.inf);
 
   json j;
   j["case"] = path;
@@ -144,7 +284,12 @@ int run_cfd(const CfdOptions& opt) {
   j["reference"] = {{"area", c.ref.area},
                     {"chord", c.ref.chord},
                     {"moment_center", {c.ref.moment_center.x(), c.ref.moment_center.y(), c.ref.moment_center.z()}}};
-  j["mesh"] = {{"nodes", mesh.n_nodes()}, {"edges", mesh.edges().size()}, {"seconds", t_mesh}};
+  j["mesh"] = {{"nodes", global_mesh.n_nodes()}, {"edges", global_mesh.edges().size()}, {"layers", n_layers},
+               {"seconds", t_mesh}};
+  j["ranks"] = n_ranks;
+  j["peak_memory"] = {{"bytes_all_ranks", mem_sum}, {"bytes_largest_rank", mem_max},
+                      {"bytes_per_node", mem_sum / global_mesh.n_nodes()}};
+  j["rank_first_layers"] = part.first;
   j["seconds"] = t_solve;
   j["seconds_per_iteration"] = solver.iteration() > it0 ? t_solve / (solver.iteration() - it0) : 0.0;
   j["span_loading"] = span_json(forces);
@@ -158,6 +303,23 @@ int run_cfd(const CfdOptions& opt) {
                forces.CM, solver.last_drop(), dir.string());
   if (!stop_reason.empty()) fmt::print(stderr, "aerobif cfd: warning: {}\n", stop_reason);
   return status;
+}
+
+}  // namespace
+
+int run_cfd(const CfdOptions& opt) {
+  cp::start();
+  if (cp::size() == 1) return run_cfd_on_ranks(opt);
+  try {
+    return run_cfd_on_ranks(opt);
+  } catch (const InputError&) {
+    if (cp::rank() == 0) throw;
+    return exit_bad_input;  // every rank reads the same input and fails alike; rank 0 reports it
+  } catch (const std::exception& e) {
+    // Seen by this rank only: the others would wait for it forever.
+    fmt::print(stderr, "aerobif cfd: internal error on rank {}: {}\n", cp::rank(), e.what());
+    cp::abort_all(exit_internal);
+  }
 }
 
 }  // namespace aerobif
