@@ -55,7 +55,9 @@ if(TARGET test_cfd)
                # tests/cfd/test_cfd_validation.cpp (cfd/README.md "Validation")
                "cfd-validation-long: AR 6 wing at M 0.3 has CL within 3 percent of Helmbold and the span loading falls to zero at the tip"
                "cfd-validation-long: NACA 0012 M 0.5 CD falls at second order on the coarsest slabs"
-               "cfd-validation-long: Goland wing at M 0.7 converges with CL within 5 percent of Helmbold and the span loading falls to zero at the tip")
+               "cfd-validation-long: Goland wing at M 0.7 converges with CL within 5 percent of Helmbold and the span loading falls to zero at the tip"
+               # tests/cfd/test_multigrid.cpp (cfd/README.md "Multigrid")
+               "cfd-multigrid-long: cycles and work units and seconds to 1e-8 on the CI slab for 1 to 3 levels V and W")
     string(REGEX REPLACE "^cfd-[a-z]+-long: " "" short "${name}")
     add_test(NAME "long: cfd ${short}" COMMAND test_cfd --no-skip "-tc=${name}")
     set_tests_properties("long: cfd ${short}" PROPERTIES LABELS long TIMEOUT 3600)

@@ -98,7 +98,7 @@ int layer_of(std::span<const int> layer_begin, int v) {
 
 }  // namespace
 
-TEST_CASE("cfd-multigrid: agglomerated levels conserve volume, close, and keep to their layers" *
+TEST_CASE("cfd-multigrid: agglomerated levels conserve volume and close and keep to their layers" *
           doctest::test_suite("cfd-multigrid")) {
   for (const mesh::BuiltMesh* b : {&mg_coarse_slab(), &mg_ci_slab(), &mg_small_wing()}) {
     const solver::Level fine(b->mesh);
@@ -300,7 +300,7 @@ TEST_CASE("cfd-multigrid: bad multigrid keys in a case file are one-line errors"
 
 // ---- CI-size measurements (skipped in the default suite; the numbers are in cfd/README.md) ----
 
-TEST_CASE("cfd-multigrid-long: cycles, work units and seconds to 1e-8 on the CI slab, 1 to 3 levels, V and W" *
+TEST_CASE("cfd-multigrid-long: cycles and work units and seconds to 1e-8 on the CI slab for 1 to 3 levels V and W" *
           doctest::test_suite("cfd-multigrid-long") * doctest::skip()) {
   const char* env = std::getenv("AEROBIF_MG_MACH");
   const double mach = env ? std::atof(env) : 0.5;

@@ -148,6 +148,10 @@ CfdCase read_case(const std::string& path, const toml::table& root) {
   if (layer.far_field_radius <= 1) m.fail("far_field_radius", "must be > 1 chord: the far field would cut the body");
   layer.far_size = m.number("far_size", 0);
   if (layer.far_size < 0) m.fail("far_size", "must be >= 0 (0: automatic)");
+  // Gmsh would mesh for hours: more than 20 000 points on the far-field circle is not a layer.
+  if (layer.far_size > 0 && 2 * M_PI * layer.far_field_radius / layer.far_size > 2e4)
+    m.fail("far_size", fmt::format("{} chords gives {:.0f} points on the far-field circle (at most 20000)", layer.far_size,
+                                   2 * M_PI * layer.far_field_radius / layer.far_size));
   c.quasi_2d = m.boolean("quasi_2d", true);
   const double chord = m.positive("chord", 1.0);
   if (c.quasi_2d) {

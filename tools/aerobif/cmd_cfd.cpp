@@ -201,6 +201,15 @@ int run_cfd_on_ranks(const CfdOptions& opt) {
 
   const bool append = opt.restart && fs::exists(dir / "history.csv");
   std::ofstream hist;
+  if (root && append) {
+    // Rows written after the checkpoint would come again: keep those up to its iteration only.
+    std::ifstream in(dir / "history.csv");
+    std::string kept, line;
+    for (bool header = true; std::getline(in, line); header = false)
+      if (header || (!line.empty() && std::stol(line.substr(0, line.find(','))) <= solver.iteration())) kept += line + "\n";
+    in.close();
+    write_atomically(dir / "history.csv", kept);
+  }
   if (root) {
     hist.open(dir / "history.csv", append ? std::ios::app : std::ios::trunc);
     if (!hist) throw InputError((dir / "history.csv").string(), "--out", "cannot write");
@@ -237,6 +246,8 @@ int run_cfd_on_ranks(const CfdOptions& opt) {
       if (root) {
         hist.flush();
         fmt::print(stderr, "aerobif cfd: {}\n", stop_reason);
+      } else if (e.node >= 0) {  // the rank that saw it says where (rank 0 only knows "another rank")
+        fmt::print(stderr, "aerobif cfd: rank {}: {} (node {} of the whole mesh)\n", rank, e.what(), first_node + e.node);
       }
       return status;
     }
