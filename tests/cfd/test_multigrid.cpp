@@ -1,7 +1,7 @@
 // FAS multigrid of the steady Euler solver (cfd/solver/agglomeration, steady): the coarse levels
 // conserve volume and close, stay inside their layers and are numbered layer by layer; a cycle
 // keeps the free stream; the multigrid solution is the single-grid one; multigrid gets to 1e-8
-// in less work and time; a restart is bit for bit; the case-file keys.
+// in fewer work units; a restart is bit for bit; the case-file keys.
 // Run: build-mg/tests/test_cfd -ts=cfd-multigrid      (CI-size table: -ts=cfd-multigrid-long --no-skip)
 #include <doctest/doctest.h>
 
@@ -206,7 +206,7 @@ TEST_CASE("cfd-multigrid: the multigrid solution is the single-grid solution" * 
   CHECK(dw < 2e-6);
 }
 
-TEST_CASE("cfd-multigrid: 3-level multigrid reaches 1e-7 in less work and time than single grid" *
+TEST_CASE("cfd-multigrid: 3-level multigrid reaches 1e-7 in fewer work units than single grid" *
           doctest::test_suite("cfd-multigrid")) {
   // The coarse slab (96 x 12, growth 1.3) does not get to 1e-8 with the limiter frozen: single grid
   // stops at 4.4e-8 (round-off), so the drop here is 1e-7; the CI slab's 1e-8 is cfd-multigrid-long.
@@ -221,8 +221,9 @@ TEST_CASE("cfd-multigrid: 3-level multigrid reaches 1e-7 in less work and time t
                       one.work_units / three.work_units));
   REQUIRE(one.drop <= 1e-7);
   REQUIRE(three.drop <= 1e-7);
-  CHECK(three.work_units < one.work_units);
-  CHECK(three.seconds < one.seconds);
+  // Work units, not seconds: wall time depends on the load of the machine (timings are in
+  // tools/bench-cfd and cfd/README.md). Measured 1.5x here; 1.3x leaves room for the freezing point.
+  CHECK(three.work_units * 1.3 < one.work_units);
   CHECK(std::abs(three.forces.CL - one.forces.CL) < 1e-4);  // limiter frozen at different states
 }
 
