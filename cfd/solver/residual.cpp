@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "cfd/solver/jst.hpp"
 #include "cfd/solver/roe.hpp"
 
 namespace cfd::solver {
@@ -13,6 +14,9 @@ void Workspace::resize(int n) {
   phi.resize(n, Primitive{1, 1, 1, 1, 1});
   dmin.resize(n);
   dmax.resize(n);
+  laplacian.resize(n);
+  sensor_num.resize(n);
+  sensor_den.resize(n);
 }
 
 Primitive far_field_state(const Primitive& q, const double* n, const FreeStream& inf) {
@@ -139,7 +143,8 @@ void compute_residual(const Level& level, std::span<const Conserved> w, const Fr
   const auto edges = level.edges();
   const auto area = level.edge_areas();
   const auto x = level.coordinates();
-  const bool second = o.order >= 2;
+  const bool second = o.order >= 2 && o.flux == FluxScheme::roe;
+  if (o.flux == FluxScheme::jst) jst_edge_fluxes(level, w, o, ws, r);
   if (second) {
     green_gauss(level, ws);
     if (o.limiter == Limiter::venkatakrishnan) {
@@ -150,7 +155,7 @@ void compute_residual(const Level& level, std::span<const Conserved> w, const Fr
     }
   }
 
-  for (std::size_t e = 0; e < edges.size(); ++e) {
+  for (std::size_t e = 0; e < (o.flux == FluxScheme::roe ? edges.size() : 0); ++e) {
     const int a = edges[e].n0, b = edges[e].n1;
     const double* s = area[e].data();
     Primitive ql = ws.q[a], qr = ws.q[b];

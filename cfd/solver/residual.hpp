@@ -1,4 +1,4 @@
-// The steady Euler residual on the median dual: one Roe flux per interior dual face (edge loop,
+// The steady Euler residual on the median dual: one Roe (or JST) flux per interior dual face (edge loop,
 // scattered to both nodes), the boundary fluxes per boundary vertex, MUSCL reconstruction of the
 // primitive variables to the edge mid-point with Green–Gauss nodal gradients and the
 // Venkatakrishnan limiter (Wang's scale-free epsilon). The residual is a function of the state,
@@ -15,9 +15,15 @@
 namespace cfd::solver {
 
 enum class Limiter : std::uint8_t { none, venkatakrishnan };
+/// The interior flux: Roe's upwind flux on MUSCL states, or JST's central flux with blended second-
+/// and fourth-difference dissipation (jst.hpp).
+enum class FluxScheme : std::uint8_t { roe, jst };
 
 struct ResidualOptions {
-  int order = 2;                        ///< 1: first order (node values), 2: MUSCL
+  FluxScheme flux = FluxScheme::roe;
+  double jst_k2 = 0.5;                  ///< JST: second-difference coefficient on the pressure sensor [-]
+  double jst_k4 = 0.02;                 ///< JST: fourth-difference coefficient (SU2's default) [-]
+  int order = 2;                        ///< 1: first order (node values), 2: MUSCL (Roe only)
   Limiter limiter = Limiter::venkatakrishnan;
   double limiter_k = 0.05;              ///< Wang: epsilon = K (max q - min q over the field), per variable [-]
   double entropy_fix = 0.05;            ///< Harten delta / (|u.n| + a) [-]
@@ -36,6 +42,8 @@ struct Workspace {
   std::vector<Primitive> dmin, dmax;  ///< neighbour min / max of q - q_i
   bool limiter_frozen = false;   ///< keep phi as it is (limiter freezing: lets the residual fall to 1e-8)
   bool phi_valid = false;        ///< phi holds a computed limiter
+  std::vector<Conserved> laplacian;  ///< JST: undivided Laplacian sum_j (w_j - w_i)
+  std::vector<double> sensor_num, sensor_den;  ///< JST: |sum_j (p_j - p_i)| and sum_j (p_j + p_i)
   void resize(int n);
 };
 

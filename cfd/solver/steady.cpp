@@ -243,6 +243,7 @@ void SteadySolver::multigrid_cycle(IterationReport& rep) {
   c.w_start = c.w;
   ResidualOptions first = ropt_;
   first.order = 1;
+  first.flux = FluxScheme::roe;  // coarse levels: first-order Roe whatever the fine flux
   first.limiter = Limiter::none;
   compute_residual(c.level, c.w, inf_, first, c.ws, c.r);
   work_units_ += kResidualWork * c.work;
@@ -261,6 +262,7 @@ void SteadySolver::coarse_cycle(int l) {
   Coarse& c = *coarse_[l - 1];
   ResidualOptions first = ropt_;
   first.order = 1;
+  first.flux = FluxScheme::roe;  // coarse levels: first-order Roe whatever the fine flux
   first.limiter = Limiter::none;
   auto residual = [&] {
     compute_residual(c.level, c.w, inf_, first, c.ws, c.r);

@@ -158,6 +158,53 @@ TEST_CASE("cfd-solver: NACA 0012 at M 0.5 and 1.25 deg on the coarse slab" * doc
   CHECK(std::abs(r.forces.CD) < 0.01);
 }
 
+TEST_CASE("cfd-solver: the JST flux keeps the free stream and zero lift at zero incidence" *
+          doctest::test_suite("cfd-solver")) {
+  const solver::ResidualOptions jst{.flux = solver::FluxScheme::jst};
+  const solver::FreeStream inf{.mach = 0.8, .alpha_deg = 1.25};
+  const solver::BoundaryMap open{.wall = solver::BoundaryKind::far_field};
+  for (const mesh::BuiltMesh* b : {&coarse_slab(), &small_wing()}) {
+    const solver::Level level(b->mesh, open);
+    const std::vector<Conserved> w(b->mesh.n_nodes(), inf.conserved());
+    // Uniform: the central flux sums to F . (closed faces) = 0 and every difference vanishes.
+    const double rel = relative_residual(b->mesh, level, w, inf, jst);
+    MESSAGE(fmt::format("JST, {} nodes: max |r_i| / sum |s| = {:.2e}", b->mesh.n_nodes(), rel));
+    CHECK(rel < 1e-13);
+  }
+  // Symmetric mesh at zero incidence, shocks on both sides (the pressure switch on): CL = CM = 0
+  // to round-off, as with Roe (explicit stages keep the iterates symmetric).
+  const Run r = solve(coarse_slab().mesh, {.mach = 0.8, .alpha_deg = 0},
+                      {.scheme = solver::TimeScheme::rk5, .cfl = 2, .max_iterations = 300}, jst);
+  MESSAGE(fmt::format("JST, 300 RK5 iterations: CL = {:.2e}, CM = {:.2e}, CD = {:.5f}", r.forces.CL, r.forces.CM,
+                      r.forces.CD));
+  CHECK(std::abs(r.forces.CL) < 1e-11);
+  CHECK(std::abs(r.forces.CM) < 1e-11);
+  CHECK(r.forces.CD > 0.005);
+}
+
+TEST_CASE("cfd-solver: JST and Roe agree on NACA 0012 at M 0.5 on the coarse slab and JST has less numerical drag" *
+          doctest::test_suite("cfd-solver")) {
+  // Two independent discretisations of the same flow. JST needs more diagonal weight in LU-SGS
+  // than Roe (omega 1.5 at CFL 10; omega 1.1 at CFL 20 does not converge). Measured on this slab:
+  // see the messages; on the CI slab to 1e-8: JST CL 0.1759, CD -6e-6 in 5926 iterations
+  // against Roe's 0.1734, 8.3e-4 (exact CD = 0: JST's central flux dissipates less).
+  solver::SteadySettings st = lusgs(4000, 1e-7);
+  st.lusgs_omega = 1.5;
+  st.cfl = 10;
+  const Run jst = solve(coarse_slab().mesh, {.mach = 0.5, .alpha_deg = 1.25}, st, {.flux = solver::FluxScheme::jst});
+  const Run roe = solve(coarse_slab().mesh, {.mach = 0.5, .alpha_deg = 1.25}, lusgs(4000, 1e-7));
+  MESSAGE(fmt::format("JST: {} iterations, CL {:.4f}, CD {:.5f}; Roe: {} iterations, CL {:.4f}, CD {:.5f}",
+                      jst.iterations, jst.forces.CL, jst.forces.CD, roe.iterations, roe.forces.CL, roe.forces.CD));
+  REQUIRE(jst.drop <= 1e-7);
+  REQUIRE(roe.drop <= 1e-7);
+  CHECK(jst.forces.CL > 0.15);
+  CHECK(jst.forces.CL < 0.19);
+  // Measured 0.0076 (4 % of CL) on these 5 430 nodes, 0.0025 on the CI slab: the two schemes'
+  // truncation errors, shrinking with refinement.
+  CHECK(std::abs(jst.forces.CL - roe.forces.CL) < 0.01);
+  CHECK(std::abs(jst.forces.CD) < std::abs(roe.forces.CD));
+}
+
 TEST_CASE("cfd-solver: NACA 0012 at M 0.8 and 1.25 deg on the coarse slab has a lifting transonic solution" *
           doctest::test_suite("cfd-solver")) {
   // Quick check on 96 x 12 cells; the CI-size bands of targets.md are the long test below.

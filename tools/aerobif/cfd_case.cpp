@@ -193,7 +193,7 @@ CfdCase read_case(const std::string& path, const toml::table& root) {
 
   // ---- solver ----
   const Table s = sub("solver");
-  s.only({"scheme", "cfl", "order", "limiter", "limiter_k", "freeze_limiter_drop", "entropy_fix", "smoothing",
+  s.only({"scheme", "cfl", "flux", "jst_k2", "jst_k4", "order", "limiter", "limiter_k", "freeze_limiter_drop", "entropy_fix", "smoothing",
           "lusgs_omega", "explicit_finish_drop", "explicit_cfl", "max_iterations", "residual_drop", "checkpoint_every", "print_every",
           "multigrid_levels", "multigrid_cycle", "multigrid_pre_smoothing", "multigrid_post_smoothing",
           "multigrid_correction_smoothing"});
@@ -204,6 +204,17 @@ CfdCase read_case(const std::string& path, const toml::table& root) {
   else s.fail("scheme", fmt::format("unknown scheme \"{}\" (expected \"lusgs\", \"rk5\" or \"rk3\")", scheme));
   const double default_cfl = c.steady.scheme == cs::TimeScheme::lusgs ? 20 : c.steady.scheme == cs::TimeScheme::rk5 ? 2 : 1;
   c.steady.cfl = s.positive("cfl", default_cfl);
+  const std::string flux = s.string("flux", "roe");
+  if (flux == "roe") c.residual.flux = cs::FluxScheme::roe;
+  else if (flux == "jst") c.residual.flux = cs::FluxScheme::jst;
+  else s.fail("flux", fmt::format("unknown flux \"{}\" (expected \"roe\" or \"jst\")", flux));
+  c.residual.jst_k2 = s.number("jst_k2", 0.5);
+  c.residual.jst_k4 = s.number("jst_k4", 0.02);
+  if (c.residual.jst_k2 < 0 || c.residual.jst_k2 > 2) s.fail("jst_k2", "must be in [0, 2]");
+  if (c.residual.jst_k4 < 0 || c.residual.jst_k4 > 0.5) s.fail("jst_k4", "must be in [0, 0.5]");
+  if (c.residual.flux != cs::FluxScheme::jst)
+    for (const char* k : {"jst_k2", "jst_k4"})
+      if (s.get(k)) s.fail(k, "only for flux = \"jst\"");
   c.residual.order = int(s.integer("order", 2, 1, 2));
   const std::string limiter = s.string("limiter", "venkatakrishnan");
   if (limiter == "venkatakrishnan") c.residual.limiter = cs::Limiter::venkatakrishnan;
