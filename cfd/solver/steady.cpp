@@ -48,9 +48,10 @@ int first_bad_node(const Level& level, std::span<const Conserved> state) {
 /// (D + L) D^-1 (D + U) dw = -r with the Jacobians split by their spectral radius, the
 /// off-diagonal products as flux differences (no matrices): D_i = V_i / dt_i + omega/2 sum_j
 /// lambda_ij, and the neighbour j contributes (F(w_j + dw_j) - F(w_j)) . s_ij / 2 - omega
-/// lambda_ij dw_j / 2. Forward sweep over j < i, backward over j > i, in node order. A halo
-/// node's dw stays 0, so across an MPI cut the sweeps are block Jacobi (the converged state
-/// does not depend on it; the path to it does, slightly). q: the primitive variables of w.
+/// lambda_ij dw_j / 2. Forward sweep over j < i, backward over j > i, in node order. Across an
+/// MPI cut the forward sweep sees no correction from the rank below (its dw is 0 there) and the
+/// backward sweep the forward one of the rank above (exchanged between the sweeps): the path to
+/// the converged state depends on the ranks, the state does not. q: the primitive variables of w.
 void lusgs_sweep(const Level& L, std::span<Conserved> w, std::span<const Conserved> r, std::span<const Primitive> q,
                  std::span<const double> lambda, double cfl, double omega, std::vector<double>& edge_lambda,
                  std::vector<double>& diag, std::vector<Conserved>& dw) {
@@ -88,6 +89,9 @@ void lusgs_sweep(const Level& L, std::span<Conserved> w, std::span<const Conserv
       if (L.adj_node[k] < i) neighbour(i, k, acc);
     for (int c = 0; c < n_vars; ++c) dw[i][c] = acc[c] / diag[i];
   }
+  // The neighbours' forward corrections into the halo: the backward sweep then sees the rank
+  // above's (a no-op on one rank).
+  L.exchange(dw);
   for (int i = L.node_end - 1; i >= L.node_begin; --i) {
     Conserved acc{0, 0, 0, 0, 0};
     for (int k = L.adj_begin[i]; k < L.adj_begin[i + 1]; ++k)

@@ -203,10 +203,10 @@ TEST_CASE("cfd-mpi: lu-sgs on 2 ranks reaches the one-rank forces to the converg
   const Run two = run_on(2, f, base / "ranks2", args);
   REQUIRE(one.code == 0);
   REQUIRE(two.code == 0);
-  // Both runs stop at a drop of 1e-7, reached along different paths (2 ranks: 2476 -> 3441
-  // iterations measured), so they agree only as far as the iterates have converged: CL still
+  // Both runs stop at a drop of 1e-7, reached along different paths (1 rank 2476 iterations,
+  // 2 ranks 3177 measured), so they agree only as far as the iterates have converged: CL still
   // moves by 3.6e-4 between the drops 1e-6 and 1e-7 here (measured), and the measured gap is
-  // 1.4e-5 in CL and 2.5e-7 in CD. The tolerances are those of the convergence, not round-off.
+  // 2.2e-5 in CL and 2e-7 in CD. The tolerances are those of the convergence, not round-off.
   CHECK(std::abs(two.forces["CL"].get<double>() - one.forces["CL"].get<double>()) <= 1e-4);
   CHECK(std::abs(two.forces["CD"].get<double>() - one.forces["CD"].get<double>()) <= 1e-5);
   MESSAGE(fmt::format("LU-SGS to 1e-7: {} iterations on 1 rank, {} on 2; CL {:.12f} vs {:.12f}",
