@@ -81,9 +81,43 @@ struct RankPart {
   int send_below = 0, send_above = 0;   // owned layers copied into the neighbours' halos
 };
 
-}  // namespace
-
-namespace {
+/// The partition and this rank's part of the mesh (nothing to cut on one rank). Every rank checks
+/// every rank, so all refuse alike and none is left waiting for another.
+RankPart split_for_ranks(const std::string& path, const cm::EdgeMesh& global_mesh, int rank, int n_ranks) {
+  const cm::MeshTopology& global_topology = global_mesh.topology();
+  const int n_layers = int(global_topology.layer_begin.size()) - 1;
+  RankPart part;
+  part.first = {0, n_layers};
+  if (n_ranks == 1) return part;
+  double h = 0;
+  for (const cm::Vec3& x : global_mesh.coordinates()) h += x.x() + 2 * x.y() + 3 * x.z();
+  if (cp::max_over_ranks(h) != -cp::max_over_ranks(-h))
+    throw InputError(path, "cfd.mesh", "the ranks built different meshes (Gmsh not deterministic here?)");
+  try {
+    part.first = cm::partition_layers(global_topology, n_ranks);
+  } catch (const cm::MeshError& e) {
+    throw InputError(path, "cfd.mesh", fmt::format("{} on {} ranks", e.what(), n_ranks));
+  }
+  // Every rank checks every rank, so all refuse alike (none is left waiting for another).
+  std::vector<cm::LayerRange> held(n_ranks);
+  for (int r = 0; r < n_ranks; ++r) held[r] = cm::held_layers(global_topology, part.first, r, RankPart::halo_depth);
+  for (int r = 0; r < n_ranks; ++r) {
+    const int owned = part.first[r + 1] - part.first[r];
+    const int need = std::max({RankPart::halo_depth, r > 0 ? held[r - 1].last - part.first[r] : 0,
+                               r + 1 < n_ranks ? part.first[r + 1] - held[r + 1].first : 0});
+    if (owned < need)
+      throw InputError(path, "cfd.mesh",
+                       fmt::format("{} layers on {} ranks: rank {} gets {} layer(s), its neighbours' halos need at "
+                                   "least {} (use fewer ranks or more layers)",
+                                   n_layers, n_ranks, r, owned, need));
+  }
+  part.range.emplace(cm::extract_layers(global_topology, global_mesh.coordinates(), held[rank].first, held[rank].last));
+  // What the neighbours hold of this rank's layers.
+  part.send_below = rank > 0 ? held[rank - 1].last - part.first[rank] : 0;
+  part.send_above = rank + 1 < n_ranks ? part.first[rank + 1] - held[rank + 1].first : 0;
+  part.mesh.emplace(part.range->topology, part.range->coordinates);
+  return part;
+}
 
 int run_cfd_on_ranks(const CfdOptions& opt) {
   const int rank = cp::rank(), n_ranks = cp::size();
@@ -107,42 +141,14 @@ int run_cfd_on_ranks(const CfdOptions& opt) {
   }
   const double t_mesh = seconds();
   const cm::EdgeMesh& global_mesh = built->mesh;
-  const cm::MeshTopology& global_topology = global_mesh.topology();
-  const int n_layers = int(global_topology.layer_begin.size()) - 1;
+  const int n_layers = int(global_mesh.topology().layer_begin.size()) - 1;
 
   // Every rank meshes the whole wing (Gmsh in its own temporary directory) and keeps its layers.
-  RankPart part;
-  part.first = {0, n_layers};
-  if (n_ranks > 1) {
-    double h = 0;
-    for (const cm::Vec3& x : global_mesh.coordinates()) h += x.x() + 2 * x.y() + 3 * x.z();
-    if (cp::max_over_ranks(h) != -cp::max_over_ranks(-h))
-      throw InputError(path, "cfd.mesh", "the ranks built different meshes (Gmsh not deterministic here?)");
-    try {
-      part.first = cm::partition_layers(global_topology, n_ranks);
-    } catch (const cm::MeshError& e) {
-      throw InputError(path, "cfd.mesh", fmt::format("{} on {} ranks", e.what(), n_ranks));
-    }
-    // Every rank checks every rank, so all refuse alike (none is left waiting for another).
-    std::vector<cm::LayerRange> held(n_ranks);
-    for (int r = 0; r < n_ranks; ++r) held[r] = cm::held_layers(global_topology, part.first, r, RankPart::halo_depth);
-    for (int r = 0; r < n_ranks; ++r) {
-      const int owned = part.first[r + 1] - part.first[r];
-      const int need = std::max({RankPart::halo_depth, r > 0 ? held[r - 1].last - part.first[r] : 0,
-                                 r + 1 < n_ranks ? part.first[r + 1] - held[r + 1].first : 0});
-      if (owned < need)
-        throw InputError(path, "cfd.mesh",
-                         fmt::format("{} layers on {} ranks: rank {} gets {} layer(s), its neighbours' halos need at "
-                                     "least {} (use fewer ranks or more layers)",
-                                     n_layers, n_ranks, r, owned, need));
-    }
-    part.range.emplace(cm::extract_layers(global_topology, global_mesh.coordinates(), held[rank].first, held[rank].last));
-    // What the neighbours hold of this rank's layers.
-    part.send_below = rank > 0 ? held[rank - 1].last - part.first[rank] : 0;
-    part.send_above = rank + 1 < n_ranks ? part.first[rank + 1] - held[rank + 1].first : 0;
-    part.mesh.emplace(part.range->topology, part.range->coordinates);
-  }
+  RankPart part = split_for_ranks(path, global_mesh, rank, n_ranks);
+  const int n_global_nodes = global_mesh.n_nodes();
   const cm::EdgeMesh& mesh = n_ranks > 1 ? *part.mesh : global_mesh;
+  const std::size_t n_global_edges = global_mesh.edges().size();
+  if (!root) built.reset();  // only rank 0 writes the whole mesh's files; global_mesh is gone here
   if (root) {
     fs::create_directories(dir);
     write_atomically(dir / "case.toml", resolved);
@@ -169,7 +175,7 @@ int run_cfd_on_ranks(const CfdOptions& opt) {
   solver.initialise_free_stream();
   if (opt.restart) {
     try {
-      cs::CheckpointData d = cs::read_checkpoint_file(checkpoint, global_mesh.n_nodes());
+      cs::CheckpointData d = cs::read_checkpoint_file(checkpoint, n_global_nodes);
       if (n_ranks > 1) {  // this rank's layers (halo included) out of the global file
         d.w = std::vector<cs::Conserved>(d.w.begin() + first_node, d.w.begin() + first_node + mesh.n_nodes());
         d.phi = std::vector<cs::Primitive>(d.phi.begin() + first_node, d.phi.begin() + first_node + mesh.n_nodes());
@@ -195,7 +201,7 @@ int run_cfd_on_ranks(const CfdOptions& opt) {
   };
   if (!opt.quiet && root)
     fmt::print("{}: {} nodes, {} edges ({} layers{}), mesh {:.2f} s; M = {}, alpha = {} deg{}\n", c.name,
-               global_mesh.n_nodes(), global_mesh.edges().size(), n_layers,
+               n_global_nodes, n_global_edges, n_layers,
                n_ranks > 1 ? fmt::format(" on {} ranks", n_ranks) : "", t_mesh, c.inf.mach, c.inf.alpha_deg,
                opt.restart ? fmt::format(", restarted at iteration {}", solver.iteration()) : "");
 
@@ -295,11 +301,11 @@ int run_cfd_on_ranks(const CfdOptions& opt) {
   j["reference"] = {{"area", c.ref.area},
                     {"chord", c.ref.chord},
                     {"moment_center", {c.ref.moment_center.x(), c.ref.moment_center.y(), c.ref.moment_center.z()}}};
-  j["mesh"] = {{"nodes", global_mesh.n_nodes()}, {"edges", global_mesh.edges().size()}, {"layers", n_layers},
+  j["mesh"] = {{"nodes", n_global_nodes}, {"edges", n_global_edges}, {"layers", n_layers},
                {"seconds", t_mesh}};
   j["ranks"] = n_ranks;
   j["peak_memory"] = {{"bytes_all_ranks", mem_sum}, {"bytes_largest_rank", mem_max},
-                      {"bytes_per_node", mem_sum / global_mesh.n_nodes()}};
+                      {"bytes_per_node", mem_sum / n_global_nodes}};
   j["rank_first_layers"] = part.first;
   j["seconds"] = t_solve;
   j["seconds_per_iteration"] = solver.iteration() > it0 ? t_solve / (solver.iteration() - it0) : 0.0;
