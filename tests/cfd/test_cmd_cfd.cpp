@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <cstdlib>
 #include <sys/wait.h>
+#include <unistd.h>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -26,7 +27,8 @@ struct Result {
 
 /// Runs `aerobif cfd ARGS` and returns its exit code and stderr.
 Result aerobif_cfd(const std::string& args) {
-  const fs::path err = fs::temp_directory_path() / "aerobif-test-cfd-stderr.txt";
+  // One file per process: ctest -j runs the test cases of this file side by side.
+  const fs::path err = fs::temp_directory_path() / fmt::format("aerobif-test-cfd-stderr-{}.txt", getpid());
   const std::string cmd = fmt::format("\"{}\" cfd {} --quiet 2> \"{}\"", AEROBIF_CFD_BINARY, args, err.string());
   const int status = std::system(cmd.c_str());
   std::stringstream ss;
