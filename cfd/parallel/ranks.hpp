@@ -16,6 +16,8 @@ namespace cfd::parallel {
 
 /// True if this build has MPI.
 bool built_with_mpi();
+/// True if this process was started by mpiexec (its environment says so), MPI built in or not.
+bool launched_by_mpiexec();
 /// Starts MPI if launched by mpiexec (idempotent); afterwards rank() / size() are valid.
 void start();
 int rank();

@@ -22,12 +22,6 @@ struct Finaliser {
   }
 } g_finaliser;
 
-bool launched_by_mpiexec() {
-  for (const char* v : {"OMPI_COMM_WORLD_SIZE", "PMIX_RANK", "PMI_SIZE", "PMI_RANK"})
-    if (std::getenv(v)) return true;
-  return false;
-}
-
 double reduce(double x, MPI_Op op) {
   if (g_size == 1) return x;
   double y = x;

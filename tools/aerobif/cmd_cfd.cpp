@@ -325,6 +325,9 @@ int run_cfd_on_ranks(const CfdOptions& opt) {
 }  // namespace
 
 int run_cfd(const CfdOptions& opt) {
+  if (!cp::built_with_mpi() && cp::launched_by_mpiexec())
+    throw InputError("mpiexec", "-", "this aerobif was built without MPI: run it without mpiexec, or rebuild with "
+                                     "libopenmpi-dev installed (AEROBIF_WITH_MPI=ON)");
   cp::start();
   if (cp::size() == 1) return run_cfd_on_ranks(opt);
   try {
