@@ -17,6 +17,7 @@
 #include <sys/wait.h>
 
 #include "cfd/mesh/wing_mesh.hpp"
+#include "slab_and_wing_meshes.hpp"
 #include "cfd/solver/agglomeration.hpp"
 #include "cfd/solver/forces.hpp"
 #include "cfd/solver/steady.hpp"
@@ -25,43 +26,6 @@ using namespace cfd;
 using solver::Conserved;
 
 namespace {
-
-/// The coarse slab of the default suite: NACA 0012, 96 x 12 O-grid, far field 25 chords.
-const mesh::BuiltMesh& mg_coarse_slab() {
-  static const mesh::BuiltMesh m = [] {
-    mesh::SlabSettings st;
-    st.layer.o_grid = {.n_normal = 12, .first_height = 4e-3, .growth = 1.3};
-    st.layer.far_field_radius = 25;
-    return mesh::build_slab_mesh(mesh::naca4("0012", 96), st);
-  }();
-  return m;
-}
-
-/// The CI slab: 192 x 24 (models/cases/cfd-naca0012-m05.toml).
-const mesh::BuiltMesh& mg_ci_slab() {
-  static const mesh::BuiltMesh m = [] {
-    mesh::SlabSettings st;
-    st.layer.o_grid = {.n_normal = 24, .first_height = 2e-3, .growth = 1.15};
-    st.layer.far_field_radius = 25;
-    return mesh::build_slab_mesh(mesh::naca4("0012", 192), st);
-  }();
-  return m;
-}
-
-/// A small wing with a tip cap and layers past the tip (their section inside is flow).
-const mesh::BuiltMesh& mg_small_wing() {
-  static const mesh::BuiltMesh m = [] {
-    mesh::WingMeshSettings st;
-    st.layer.o_grid = {.n_normal = 8, .first_height = 8e-3, .growth = 1.4};
-    st.layer.far_field_radius = 10;
-    st.n_wing_layers = 4;
-    st.n_beyond_layers = 3;
-    return mesh::build_wing_mesh(mesh::naca4("0012", 64), mesh::Planform::rectangular(1.0, 2.0), st);
-  }();
-  return m;
-}
-
-const solver::ForceReference slab_ref{.area = 0.05, .chord = 1.0, .moment_center = {0.25, 0, 0}};
 
 solver::SteadySettings mg_settings(int levels, solver::MultigridCycle cycle, int max_iterations, double drop) {
   return {.scheme = solver::TimeScheme::lusgs, .cfl = 20, .max_iterations = max_iterations, .residual_drop = drop,
@@ -83,7 +47,7 @@ Run solve(const mesh::EdgeMesh& m, solver::FreeStream inf, solver::SteadySetting
   while (!s.converged() && s.iteration() < st.max_iterations) s.iterate();
   Run r;
   r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  r.forces = solver::compute_forces(level, s.state(), inf, slab_ref);
+  r.forces = solver::compute_forces(level, s.state(), inf, cfd_test::slab_ref);
   r.cycles = s.iteration();
   r.levels = s.n_levels();
   r.drop = s.last_drop();
@@ -100,7 +64,7 @@ int layer_of(std::span<const int> layer_begin, int v) {
 
 TEST_CASE("cfd-multigrid: agglomerated levels conserve volume and close and keep to their layers" *
           doctest::test_suite("cfd-multigrid")) {
-  for (const mesh::BuiltMesh* b : {&mg_coarse_slab(), &mg_ci_slab(), &mg_small_wing()}) {
+  for (const mesh::BuiltMesh* b : {&cfd_test::coarse_slab(), &cfd_test::ci_slab(), &cfd_test::small_wing()}) {
     const solver::Level fine(b->mesh);
     std::vector<solver::Level> levels{fine};
     std::vector<solver::Agglomeration> aggs;
@@ -165,7 +129,7 @@ TEST_CASE("cfd-multigrid: agglomerated levels conserve volume and close and keep
 TEST_CASE("cfd-multigrid: a full cycle keeps the free stream to round-off" * doctest::test_suite("cfd-multigrid")) {
   const solver::FreeStream inf{.mach = 0.8, .alpha_deg = 1.25};
   const solver::BoundaryMap open{.wall = solver::BoundaryKind::far_field};
-  for (const mesh::BuiltMesh* b : {&mg_coarse_slab(), &mg_small_wing()}) {
+  for (const mesh::BuiltMesh* b : {&cfd_test::coarse_slab(), &cfd_test::small_wing()}) {
     const solver::Level level(b->mesh, open);
     for (auto cycle : {solver::MultigridCycle::v, solver::MultigridCycle::w}) {
       solver::SteadySolver s(level, inf, {}, mg_settings(3, cycle, 10, 1e-8));
@@ -191,7 +155,7 @@ TEST_CASE("cfd-multigrid: the multigrid solution is the single-grid solution" * 
   // iteration error of the two runs, not a difference of the equations).
   const solver::FreeStream inf{.mach = 0.5, .alpha_deg = 1.25};
   const solver::ResidualOptions ro{.limiter = solver::Limiter::none};
-  const mesh::EdgeMesh& m = mg_coarse_slab().mesh;
+  const mesh::EdgeMesh& m = cfd_test::coarse_slab().mesh;
   const Run one = solve(m, inf, mg_settings(1, solver::MultigridCycle::v, 8000, 1e-9), ro);
   const Run three = solve(m, inf, mg_settings(3, solver::MultigridCycle::w, 2000, 1e-9), ro);
   REQUIRE(one.drop <= 1e-9);
@@ -211,7 +175,7 @@ TEST_CASE("cfd-multigrid: 3-level multigrid reaches 1e-7 in fewer work units tha
   // The coarse slab (96 x 12, growth 1.3) does not get to 1e-8 with the limiter frozen: single grid
   // stops at 4.4e-8 (round-off), so the drop here is 1e-7; the CI slab's 1e-8 is cfd-multigrid-long.
   const solver::FreeStream inf{.mach = 0.5, .alpha_deg = 1.25};
-  const mesh::EdgeMesh& m = mg_coarse_slab().mesh;
+  const mesh::EdgeMesh& m = cfd_test::coarse_slab().mesh;
   const Run one = solve(m, inf, mg_settings(1, solver::MultigridCycle::v, 6000, 1e-7));
   const Run three = solve(m, inf, mg_settings(3, solver::MultigridCycle::w, 2000, 1e-7));
   MESSAGE(fmt::format("single grid: {} iterations, {:.0f} WU, {:.2f} s, CL {:.5f}", one.cycles, one.work_units,
@@ -229,7 +193,7 @@ TEST_CASE("cfd-multigrid: 3-level multigrid reaches 1e-7 in fewer work units tha
 
 TEST_CASE("cfd-multigrid: a stopped and restarted multigrid run ends where an uninterrupted one ends" *
           doctest::test_suite("cfd-multigrid")) {
-  const mesh::EdgeMesh& m = mg_coarse_slab().mesh;
+  const mesh::EdgeMesh& m = cfd_test::coarse_slab().mesh;
   const solver::Level level(m);
   const solver::FreeStream inf{.mach = 0.8, .alpha_deg = 1.25};
   solver::SteadySettings st = mg_settings(3, solver::MultigridCycle::w, 40, 1e-12);
@@ -306,7 +270,7 @@ TEST_CASE("cfd-multigrid-long: cycles and work units and seconds to 1e-8 on the 
   const char* env = std::getenv("AEROBIF_MG_MACH");
   const double mach = env ? std::atof(env) : 0.5;
   const solver::FreeStream inf{.mach = mach, .alpha_deg = 1.25};
-  const mesh::EdgeMesh& m = mg_ci_slab().mesh;
+  const mesh::EdgeMesh& m = cfd_test::ci_slab().mesh;
   const int max_single = mach > 0.7 ? 8000 : 20000;
   struct Config {
     int levels;

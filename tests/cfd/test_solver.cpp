@@ -14,6 +14,7 @@
 #include <sstream>
 
 #include "cfd/mesh/wing_mesh.hpp"
+#include "slab_and_wing_meshes.hpp"
 #include "cfd/solver/forces.hpp"
 #include "cfd/solver/output.hpp"
 #include "cfd/solver/steady.hpp"
@@ -22,43 +23,6 @@ using namespace cfd;
 using solver::Conserved;
 
 namespace {
-
-/// The CI quasi-2D mesh: NACA 0012, 192 x 24 O-grid, far field 25 chords (13 438 nodes).
-const mesh::BuiltMesh& ci_slab() {
-  static const mesh::BuiltMesh m = [] {
-    mesh::SlabSettings st;
-    st.layer.o_grid = {.n_normal = 24, .first_height = 2e-3, .growth = 1.15};
-    st.layer.far_field_radius = 25;
-    return mesh::build_slab_mesh(mesh::naca4("0012", 192), st);
-  }();
-  return m;
-}
-
-/// A coarse slab for the quick checks: 96 x 12 O-grid, far field 25 chords.
-const mesh::BuiltMesh& coarse_slab() {
-  static const mesh::BuiltMesh m = [] {
-    mesh::SlabSettings st;
-    st.layer.o_grid = {.n_normal = 12, .first_height = 4e-3, .growth = 1.3};
-    st.layer.far_field_radius = 25;
-    return mesh::build_slab_mesh(mesh::naca4("0012", 96), st);
-  }();
-  return m;
-}
-
-/// A small rectangular wing with a tip cap (AR 4 on the half span 2 m).
-const mesh::BuiltMesh& small_wing() {
-  static const mesh::BuiltMesh m = [] {
-    mesh::WingMeshSettings st;
-    st.layer.o_grid = {.n_normal = 8, .first_height = 8e-3, .growth = 1.4};
-    st.layer.far_field_radius = 10;
-    st.n_wing_layers = 4;
-    st.n_beyond_layers = 3;
-    return mesh::build_wing_mesh(mesh::naca4("0012", 64), mesh::Planform::rectangular(1.0, 2.0), st);
-  }();
-  return m;
-}
-
-const solver::ForceReference slab_ref{.area = 0.05, .chord = 1.0, .moment_center = {0.25, 0, 0}};
 
 solver::SteadySettings lusgs(int max_iterations, double drop = 1e-8) {
   return {.scheme = solver::TimeScheme::lusgs, .cfl = 20, .max_iterations = max_iterations, .residual_drop = drop,
@@ -79,7 +43,7 @@ Run solve(const mesh::EdgeMesh& m, solver::FreeStream inf, solver::SteadySetting
   while (!s.converged() && s.iteration() < st.max_iterations) s.iterate();
   Run r;
   r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  r.forces = solver::compute_forces(level, s.state(), inf, slab_ref);
+  r.forces = solver::compute_forces(level, s.state(), inf, cfd_test::slab_ref);
   r.iterations = s.iteration();
   r.drop = s.last_drop();
   return r;
@@ -110,7 +74,7 @@ TEST_CASE("cfd-solver: free stream is preserved on the layered slab and wing" * 
   // dual control volume closes (sum of its face areas = 0) and the gradients of a uniform field vanish.
   const solver::FreeStream inf{.mach = 0.8, .alpha_deg = 1.25};
   const solver::BoundaryMap open{.wall = solver::BoundaryKind::far_field};
-  for (const mesh::BuiltMesh* b : {&coarse_slab(), &small_wing()}) {
+  for (const mesh::BuiltMesh* b : {&cfd_test::coarse_slab(), &cfd_test::small_wing()}) {
     const mesh::EdgeMesh& m = b->mesh;
     const solver::Level level(m, open);
     const std::vector<Conserved> w(m.n_nodes(), inf.conserved());
@@ -138,7 +102,7 @@ TEST_CASE("cfd-solver: NACA 0012 at zero incidence has zero lift and moment on t
   // only the summation order differs between mirrored nodes, so CL and CM stay at round-off.
   // Explicit stages update every node from the old state alone, so the iterates stay symmetric
   // (the Gauss–Seidel sweeps of LU-SGS are symmetric only once converged).
-  const Run r = solve(coarse_slab().mesh, {.mach = 0.8, .alpha_deg = 0},
+  const Run r = solve(cfd_test::coarse_slab().mesh, {.mach = 0.8, .alpha_deg = 0},
                       {.scheme = solver::TimeScheme::rk5, .cfl = 2, .max_iterations = 300});
   MESSAGE(fmt::format("300 RK5 iterations: CL = {:.2e}, CM = {:.2e}, CD = {:.5f}", r.forces.CL, r.forces.CM, r.forces.CD));
   CHECK(std::abs(r.forces.CL) < 1e-11);
@@ -148,9 +112,9 @@ TEST_CASE("cfd-solver: NACA 0012 at zero incidence has zero lift and moment on t
 
 TEST_CASE("cfd-solver: NACA 0012 at M 0.5 and 1.25 deg on the coarse slab" * doctest::test_suite("cfd-solver")) {
   // Quick check; the CI-size run to 1e-8 with the published band is the long test below.
-  const Run r = solve(coarse_slab().mesh, {.mach = 0.5, .alpha_deg = 1.25}, lusgs(1500, 1e-6));
+  const Run r = solve(cfd_test::coarse_slab().mesh, {.mach = 0.5, .alpha_deg = 1.25}, lusgs(1500, 1e-6));
   MESSAGE(fmt::format("{} nodes: {} iterations ({:.1f} s) to a drop of {:.2e}: CL = {:.4f}, CD = {:.5f}, CM = {:.5f}",
-                      coarse_slab().mesh.n_nodes(), r.iterations, r.seconds, r.drop, r.forces.CL, r.forces.CD,
+                      cfd_test::coarse_slab().mesh.n_nodes(), r.iterations, r.seconds, r.drop, r.forces.CL, r.forces.CD,
                       r.forces.CM));
   CHECK(r.drop <= 1e-6);
   CHECK(r.forces.CL > 0.15);
@@ -163,7 +127,7 @@ TEST_CASE("cfd-solver: the JST flux keeps the free stream and zero lift at zero 
   const solver::ResidualOptions jst{.flux = solver::FluxScheme::jst};
   const solver::FreeStream inf{.mach = 0.8, .alpha_deg = 1.25};
   const solver::BoundaryMap open{.wall = solver::BoundaryKind::far_field};
-  for (const mesh::BuiltMesh* b : {&coarse_slab(), &small_wing()}) {
+  for (const mesh::BuiltMesh* b : {&cfd_test::coarse_slab(), &cfd_test::small_wing()}) {
     const solver::Level level(b->mesh, open);
     const std::vector<Conserved> w(b->mesh.n_nodes(), inf.conserved());
     // Uniform: the central flux sums to F . (closed faces) = 0 and every difference vanishes.
@@ -173,7 +137,7 @@ TEST_CASE("cfd-solver: the JST flux keeps the free stream and zero lift at zero 
   }
   // Symmetric mesh at zero incidence, shocks on both sides (the pressure switch on): CL = CM = 0
   // to round-off, as with Roe (explicit stages keep the iterates symmetric).
-  const Run r = solve(coarse_slab().mesh, {.mach = 0.8, .alpha_deg = 0},
+  const Run r = solve(cfd_test::coarse_slab().mesh, {.mach = 0.8, .alpha_deg = 0},
                       {.scheme = solver::TimeScheme::rk5, .cfl = 2, .max_iterations = 300}, jst);
   MESSAGE(fmt::format("JST, 300 RK5 iterations: CL = {:.2e}, CM = {:.2e}, CD = {:.5f}", r.forces.CL, r.forces.CM,
                       r.forces.CD));
@@ -191,8 +155,8 @@ TEST_CASE("cfd-solver: JST and Roe agree on NACA 0012 at M 0.5 on the coarse sla
   solver::SteadySettings st = lusgs(4000, 1e-7);
   st.lusgs_omega = 1.5;
   st.cfl = 10;
-  const Run jst = solve(coarse_slab().mesh, {.mach = 0.5, .alpha_deg = 1.25}, st, {.flux = solver::FluxScheme::jst});
-  const Run roe = solve(coarse_slab().mesh, {.mach = 0.5, .alpha_deg = 1.25}, lusgs(4000, 1e-7));
+  const Run jst = solve(cfd_test::coarse_slab().mesh, {.mach = 0.5, .alpha_deg = 1.25}, st, {.flux = solver::FluxScheme::jst});
+  const Run roe = solve(cfd_test::coarse_slab().mesh, {.mach = 0.5, .alpha_deg = 1.25}, lusgs(4000, 1e-7));
   MESSAGE(fmt::format("JST: {} iterations, CL {:.4f}, CD {:.5f}; Roe: {} iterations, CL {:.4f}, CD {:.5f}",
                       jst.iterations, jst.forces.CL, jst.forces.CD, roe.iterations, roe.forces.CL, roe.forces.CD));
   REQUIRE(jst.drop <= 1e-7);
@@ -208,7 +172,7 @@ TEST_CASE("cfd-solver: JST and Roe agree on NACA 0012 at M 0.5 on the coarse sla
 TEST_CASE("cfd-solver: NACA 0012 at M 0.8 and 1.25 deg on the coarse slab has a lifting transonic solution" *
           doctest::test_suite("cfd-solver")) {
   // Quick check on 96 x 12 cells; the CI-size bands of targets.md are the long test below.
-  const Run r = solve(coarse_slab().mesh, {.mach = 0.8, .alpha_deg = 1.25}, lusgs(2000, 1e-4));
+  const Run r = solve(cfd_test::coarse_slab().mesh, {.mach = 0.8, .alpha_deg = 1.25}, lusgs(2000, 1e-4));
   MESSAGE(fmt::format("{} iterations ({:.1f} s) to a drop of {:.2e}: CL = {:.4f}, CD = {:.5f}, CM = {:.5f}",
                       r.iterations, r.seconds, r.drop, r.forces.CL, r.forces.CD, r.forces.CM));
   CHECK(r.drop <= 1e-4);
@@ -220,7 +184,7 @@ TEST_CASE("cfd-solver: NACA 0012 at M 0.8 and 1.25 deg on the coarse slab has a 
 
 TEST_CASE("cfd-solver: a stopped and restarted run ends where an uninterrupted one ends" *
           doctest::test_suite("cfd-solver")) {
-  const mesh::EdgeMesh& m = coarse_slab().mesh;
+  const mesh::EdgeMesh& m = cfd_test::coarse_slab().mesh;
   const solver::Level level(m);
   const solver::FreeStream inf{.mach = 0.8, .alpha_deg = 1.25};
   solver::SteadySettings st = lusgs(60);
@@ -249,7 +213,7 @@ TEST_CASE("cfd-solver: a stopped and restarted run ends where an uninterrupted o
   CHECK(second.last_drop() == whole.last_drop());
 
   SUBCASE("a checkpoint of another mesh is refused") {
-    solver::Level wing(small_wing().mesh);
+    solver::Level wing(cfd_test::small_wing().mesh);
     solver::SteadySolver other(wing, inf, {}, st);
     CHECK_THROWS_WITH_AS(other.read_checkpoint(file), doctest::Contains("nodes, the mesh has"), solver::CheckpointError);
   }
@@ -263,7 +227,7 @@ TEST_CASE("cfd-solver: a stopped and restarted run ends where an uninterrupted o
 
 TEST_CASE("cfd-solver: a diverging run names the iteration and node and keeps the last good state" *
           doctest::test_suite("cfd-solver")) {
-  const mesh::EdgeMesh& m = coarse_slab().mesh;
+  const mesh::EdgeMesh& m = cfd_test::coarse_slab().mesh;
   const solver::Level level(m);
   const solver::FreeStream inf{.mach = 0.8, .alpha_deg = 1.25};
   // Explicit Runge–Kutta far above its stability limit.
@@ -288,7 +252,7 @@ TEST_CASE("cfd-solver: a diverging run names the iteration and node and keeps th
 }
 
 TEST_CASE("cfd-solver: surface Cp and the volume solution are written" * doctest::test_suite("cfd-solver")) {
-  const mesh::EdgeMesh& m = coarse_slab().mesh;
+  const mesh::EdgeMesh& m = cfd_test::coarse_slab().mesh;
   const solver::Level level(m);
   const solver::FreeStream inf{.mach = 0.5, .alpha_deg = 0};
   const std::vector<Conserved> w(m.n_nodes(), inf.conserved());
@@ -313,7 +277,7 @@ TEST_CASE("cfd-solver: surface Cp and the volume solution are written" * doctest
 
 TEST_CASE("cfd-solver-long: NACA 0012 M 0.5 at 1.25 deg CI slab converges to 1e-8 with CL in the published band" *
           doctest::test_suite("cfd-solver-long") * doctest::skip()) {
-  const Run r = solve(ci_slab().mesh, {.mach = 0.5, .alpha_deg = 1.25}, lusgs(20000));
+  const Run r = solve(cfd_test::ci_slab().mesh, {.mach = 0.5, .alpha_deg = 1.25}, lusgs(20000));
   MESSAGE(fmt::format("{} iterations ({:.1f} s) to a drop of {:.2e}: CL = {:.5f}, CD = {:.5f}, CM = {:.5f}",
                       r.iterations, r.seconds, r.drop, r.forces.CL, r.forces.CD, r.forces.CM));
   CHECK(r.drop <= 1e-8);
@@ -323,7 +287,7 @@ TEST_CASE("cfd-solver-long: NACA 0012 M 0.5 at 1.25 deg CI slab converges to 1e-
 
 TEST_CASE("cfd-solver-long: NACA 0012 M 0.8 at 1.25 deg CI slab has CL and CD in the targets bands" *
           doctest::test_suite("cfd-solver-long") * doctest::skip()) {
-  const Run r = solve(ci_slab().mesh, {.mach = 0.8, .alpha_deg = 1.25}, lusgs(8000));
+  const Run r = solve(cfd_test::ci_slab().mesh, {.mach = 0.8, .alpha_deg = 1.25}, lusgs(8000));
   MESSAGE(fmt::format("{} iterations ({:.1f} s) to a drop of {:.2e}: CL = {:.5f}, CD = {:.5f}, CM = {:.5f}",
                       r.iterations, r.seconds, r.drop, r.forces.CL, r.forces.CD, r.forces.CM));
   CHECK(r.forces.CL >= 0.32);
