@@ -13,3 +13,7 @@ set_target_properties(cfd_mesh_example PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMA
 add_executable(cfd_solver_bench examples/solver_bench.cpp)
 target_link_libraries(cfd_solver_bench PRIVATE cfd_solver)
 set_target_properties(cfd_solver_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/examples)
+
+add_executable(cfd_residual_probe examples/residual_probe.cpp)
+target_link_libraries(cfd_residual_probe PRIVATE cfd_solver)
+set_target_properties(cfd_residual_probe PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/examples)

@@ -1,5 +1,7 @@
 #include "cfd/solver/steady.hpp"
 
+#include "cfd/solver/lusgs.hpp"
+
 #include <fmt/core.h>
 
 #include <cmath>
@@ -43,63 +45,6 @@ int first_bad_node(const Level& level, std::span<const Conserved> state) {
     if (!(w[0] > 0) || !(pressure(w) > 0) || !std::isfinite(w[4]) || !std::isfinite(w[1] + w[2] + w[3])) return i;
   }
   return -1;
-}
-
-/// (D + L) D^-1 (D + U) dw = -r with the Jacobians split by their spectral radius, the
-/// off-diagonal products as flux differences (no matrices): D_i = V_i / dt_i + omega/2 sum_j
-/// lambda_ij, and the neighbour j contributes (F(w_j + dw_j) - F(w_j)) . s_ij / 2 - omega
-/// lambda_ij dw_j / 2. Forward sweep over j < i, backward over j > i, in node order. Across an
-/// MPI cut the forward sweep sees no correction from the rank below (its dw is 0 there) and the
-/// backward sweep the forward one of the rank above (exchanged between the sweeps): the path to
-/// the converged state depends on the ranks, the state does not. q: the primitive variables of w.
-void lusgs_sweep(const Level& L, std::span<Conserved> w, std::span<const Conserved> r, std::span<const Primitive> q,
-                 std::span<const double> lambda, double cfl, double omega, std::vector<double>& edge_lambda,
-                 std::vector<double>& diag, std::vector<Conserved>& dw) {
-  const auto edges = L.edges();
-  const auto area = L.edge_areas();
-  edge_lambda.resize(edges.size());
-  diag.assign(w.size(), 0.0);
-  for (std::size_t e = 0; e < edges.size(); ++e) {
-    const int a = edges[e].n0, b = edges[e].n1;
-    const mesh::Vec3& s = area[e];
-    const Primitive qa = q[a], qb = q[b];
-    const double un = 0.5 * ((qa[1] + qb[1]) * s[0] + (qa[2] + qb[2]) * s[1] + (qa[3] + qb[3]) * s[2]);
-    const double l = std::abs(un) + 0.5 * (sound_speed(qa) + sound_speed(qb)) * s.norm();
-    edge_lambda[e] = l;
-    diag[a] += 0.5 * omega * l, diag[b] += 0.5 * omega * l;
-  }
-  for (int i = L.node_begin; i < L.node_end; ++i) diag[i] += lambda[i] / cfl;
-  auto neighbour = [&](int i, int k, Conserved& acc) {
-    const int e = L.adj_edge[k], j = L.adj_node[k];
-    const mesh::Vec3& se = area[e];
-    const double sg = edges[e].n0 == i ? 1.0 : -1.0;
-    const double s[3] = {sg * se[0], sg * se[1], sg * se[2]};
-    Conserved wj = w[j];
-    for (int c = 0; c < n_vars; ++c) wj[c] += dw[j][c];
-    const Conserved f1 = euler_flux(to_primitive(wj), s), f0 = euler_flux(q[j], s);
-    const double ol = omega * edge_lambda[e];
-    for (int c = 0; c < n_vars; ++c) acc[c] -= 0.5 * (f1[c] - f0[c] - ol * dw[j][c]);
-  };
-  dw.resize(w.size());
-  for (auto& d : dw) d = Conserved{0, 0, 0, 0, 0};
-  for (int i = L.node_begin; i < L.node_end; ++i) {
-    Conserved acc;
-    for (int c = 0; c < n_vars; ++c) acc[c] = -r[i][c];
-    for (int k = L.adj_begin[i]; k < L.adj_begin[i + 1]; ++k)
-      if (L.adj_node[k] < i) neighbour(i, k, acc);
-    for (int c = 0; c < n_vars; ++c) dw[i][c] = acc[c] / diag[i];
-  }
-  // The neighbours' forward corrections into the halo: the backward sweep then sees the rank
-  // above's (a no-op on one rank).
-  L.exchange(dw);
-  for (int i = L.node_end - 1; i >= L.node_begin; --i) {
-    Conserved acc{0, 0, 0, 0, 0};
-    for (int k = L.adj_begin[i]; k < L.adj_begin[i + 1]; ++k)
-      if (L.adj_node[k] > i) neighbour(i, k, acc);
-    for (int c = 0; c < n_vars; ++c) dw[i][c] += acc[c] / diag[i];
-  }
-  for (int i = L.node_begin; i < L.node_end; ++i)
-    for (int c = 0; c < n_vars; ++c) w[i][c] += dw[i][c];
 }
 
 }  // namespace
@@ -191,7 +136,8 @@ void SteadySolver::update_stage(double alpha, std::span<const Conserved> w0) {
 }
 
 void SteadySolver::lusgs_update() {
-  lusgs_sweep(*level_, w_, r_, ws_.q, lambda_, settings_.cfl, settings_.lusgs_omega, edge_lambda_, diag_, tmp_);
+  lusgs_solve(*level_, w_, r_, ws_.q, lambda_, settings_.cfl, settings_.lusgs_omega, edge_lambda_, diag_, tmp_);
+  add_owned(*level_, tmp_, w_);
 }
 
 double SteadySolver::residual_norm() const {
@@ -283,7 +229,8 @@ void SteadySolver::coarse_cycle(int l) {
   auto smooth = [&] {
     spectral_radius(c.level, c.w, c.lambda);
     residual();
-    lusgs_sweep(c.level, c.w, c.r, c.ws.q, c.lambda, settings_.cfl, settings_.lusgs_omega, c.edge_lambda, c.diag, c.dw);
+    lusgs_solve(c.level, c.w, c.r, c.ws.q, c.lambda, settings_.cfl, settings_.lusgs_omega, c.edge_lambda, c.diag, c.dw);
+    add_owned(c.level, c.dw, c.w);
     remove_normal_momentum(c.level, c.sym_vertices, c.w);
     check();
     c.level.exchange(c.w);

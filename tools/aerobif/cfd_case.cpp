@@ -188,6 +188,11 @@ CfdCase read_case(const std::string& path, const toml::table& root) {
   c.inf.mach = f.number("mach", 0);
   if (!(c.inf.mach > 0)) f.fail("mach", fmt::format("must be > 0 (got {})", c.inf.mach));
   if (c.inf.mach > 10) f.fail("mach", fmt::format("must be <= 10 (got {})", c.inf.mach));
+  // Without low-Mach preconditioning the Roe and JST dissipation scale with the sound speed, not
+  // the flow speed: below ~0.05 they swamp the solution and stiffen the pseudo-time march.
+  if (c.inf.mach < 0.05)
+    f.fail("mach", fmt::format("must be >= 0.05 (got {}): the compressible solver has no low-Mach preconditioning",
+                               c.inf.mach));
   c.inf.alpha_deg = f.number("alpha_deg", 0);
   if (std::abs(c.inf.alpha_deg) > 30) f.fail("alpha_deg", "must be within +-30 deg (an Euler solution past stall means nothing)");
 
