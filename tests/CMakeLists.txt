@@ -51,7 +51,7 @@ endif()
 # suite), run here with --no-skip under the ctest label "long". Times: 1 core of the 2-core machine.
 if(TARGET test_cfd)
   foreach(name "cfd-solver-long: NACA 0012 M 0.5 at 1.25 deg CI slab converges to 1e-8 with CL in the published band"
-               "cfd-solver-long: NACA 0012 M 0.8 at 1.25 deg CI slab has CL and CD in the targets bands"
+               "cfd-solver-long: NACA 0012 M 0.8 at 1.25 deg CI slab converges to 1e-8 with CL and CD in the targets bands"
                # tests/cfd/test_cfd_validation.cpp (cfd/README.md "Validation")
                "cfd-validation-long: AR 6 wing at M 0.3 has CL within 3 percent of Helmbold and the span loading falls to zero at the tip"
                "cfd-validation-long: NACA 0012 M 0.5 CD falls at second order on the coarsest slabs"

@@ -38,6 +38,11 @@ int main(int argc, char** argv) {
   st.multigrid_correction_smoothing = int(env("CSMOOTH", 2));
   st.cfl = env("CFL", 20);
   st.lusgs_omega = env("OMEGA", 1.1);
+  st.newton_finish_drop = env("NEWTON", 0);
+  st.newton_cfl = env("NCFL", 100);
+  st.newton_cfl_max = env("NCFLMAX", 1e3);
+  st.newton_krylov = int(env("NKRYLOV", 20));
+  st.newton_tolerance = env("NTOL", 0.01);
   solver::ResidualOptions ro;
   ro.limiter_k = env("LIMK", 0.05);
   solver::SteadySolver s(level, inf, ro, st);
@@ -50,7 +55,10 @@ int main(int argc, char** argv) {
   const char* names[] = {"wall", "far", "sym"};
   for (int it = 1; it <= iters; ++it) {
     const auto rep = s.iterate();
-    if (rep.drop < 1e-8) {
+    if (rep.newton)
+      fmt::print("newton it {} drop {:.3e} krylov {} linear {:.2e} WU {:.0f}\n", it, rep.drop, rep.krylov_iterations,
+                 rep.linear_residual, s.work_units());
+    if (rep.drop < std::min(1e-8, env("STOP", 1e-8))) {
       fmt::print("reached 1e-8 after {} iterations, {:.0f} work units\n", it, s.work_units());
       break;
     }

@@ -1,7 +1,8 @@
 // Cost of one steady Euler residual evaluation (1 core): ns per node and per edge on the CI
 // NACA 0012 slab and on the AR 6 wing of the mesh example, for the second-order residual with
 // the limiter computed, with it frozen, and first order; one LU-SGS iteration; one full FAS
-// multigrid cycle (2 and 3 levels, V and W) per fine node and fine edge.
+// multigrid cycle (2 and 3 levels, V and W) per fine node and fine edge; the Newton finish's ILU(0)
+// assembly + factorisation and solve.
 //   build-cfd/cfd/examples/cfd_solver_bench [repeats]
 #include <fmt/core.h>
 
@@ -11,6 +12,7 @@
 #include <cstdlib>
 
 #include "cfd/mesh/wing_mesh.hpp"
+#include "cfd/solver/block_ilu.hpp"
 #include "cfd/solver/steady.hpp"
 
 using namespace cfd;
@@ -46,6 +48,25 @@ void bench(const char* name, const mesh::EdgeMesh& m, int repeats) {
   const double t = (now() - t0) / repeats;
   fmt::print("  LU-SGS iteration (residual + sweeps)  {:7.3f} ms  {:6.0f} ns/node  {:6.0f} ns/edge\n", 1e3 * t, 1e9 * t / n,
              1e9 * t / e);
+  // The Newton finish's preconditioner: assembling and factoring the block ILU(0) of the
+  // first-order Jacobian, and one solve with it (newton_step.cpp counts them in LU-SGS iterations).
+  {
+    std::vector<double> lambda;
+    solver::spectral_radius(level, s.state(), lambda);
+    solver::BlockIlu ilu(level);
+    std::vector<solver::Conserved> b(m.n_nodes(), solver::Conserved{1e-3, 0, 0, 0, 0}), x(m.n_nodes());
+    const int reps = std::max(1, repeats / 5);
+    const double f0 = now();
+    for (int k = 0; k < reps; ++k) ilu.assemble_and_factor(level, s.state(), lambda, 500, inf, 0.05);
+    const double tf = (now() - f0) / reps;
+    const double s0 = now();
+    for (int k = 0; k < repeats; ++k) ilu.solve(b, x);
+    const double ts = (now() - s0) / repeats;
+    fmt::print("  ILU(0) assemble + factor               {:7.3f} ms  {:6.0f} ns/node  = {:.2f} LU-SGS iterations\n", 1e3 * tf,
+               1e9 * tf / n, tf / t);
+    fmt::print("  ILU(0) solve                           {:7.3f} ms  {:6.0f} ns/node  = {:.2f} LU-SGS iterations\n", 1e3 * ts,
+               1e9 * ts / n, ts / t);
+  }
   // One full FAS cycle (1 pre- and 1 post-smoothing per level), per fine node and fine edge.
   for (int levels : {2, 3}) {
     for (auto cycle : {solver::MultigridCycle::v, solver::MultigridCycle::w}) {

@@ -8,7 +8,7 @@
 namespace cfd::solver {
 
 namespace {
-constexpr char kMagic[] = "aerobif-cfd-checkpoint-2";
+constexpr char kMagic[] = "aerobif-cfd-checkpoint-3";
 }
 
 void write_checkpoint_file(const std::filesystem::path& file, const CheckpointData& d) {
@@ -16,9 +16,9 @@ void write_checkpoint_file(const std::filesystem::path& file, const CheckpointDa
   {
     std::ofstream out(tmp, std::ios::binary);
     if (!out) throw CheckpointError(fmt::format("cfd solver: {}: cannot write the checkpoint", file.string()));
-    const std::int64_t head[6] = {std::int64_t(d.w.size()), d.iteration, d.limiter_frozen, d.phi_valid, n_vars,
-                                  d.explicit_finish};
-    const double values[4] = {d.first_residual, d.last_drop, d.mach, d.alpha_deg};
+    const std::int64_t head[7] = {std::int64_t(d.w.size()), d.iteration, d.limiter_frozen, d.phi_valid, n_vars,
+                                  d.explicit_finish, d.newton_finish};
+    const double values[5] = {d.first_residual, d.last_drop, d.mach, d.alpha_deg, d.newton_switch_drop};
     out.write(kMagic, sizeof kMagic);
     out.write(reinterpret_cast<const char*>(head), sizeof head);
     out.write(reinterpret_cast<const char*>(values), sizeof values);
@@ -36,8 +36,8 @@ CheckpointData read_checkpoint_file(const std::filesystem::path& file, std::int6
   in.read(magic, sizeof magic);
   if (!in || std::memcmp(magic, kMagic, sizeof kMagic) != 0)
     throw CheckpointError(fmt::format("{}: not an aerobif cfd checkpoint", file.string()));
-  std::int64_t head[6];
-  double values[4];
+  std::int64_t head[7];
+  double values[5];
   in.read(reinterpret_cast<char*>(head), sizeof head);
   in.read(reinterpret_cast<char*>(values), sizeof values);
   if (!in || head[4] != n_vars) throw CheckpointError(fmt::format("{}: truncated checkpoint header", file.string()));
@@ -53,6 +53,8 @@ CheckpointData read_checkpoint_file(const std::filesystem::path& file, std::int6
   d.limiter_frozen = head[2] != 0;
   d.phi_valid = head[3] != 0;
   d.explicit_finish = head[5] != 0;
+  d.newton_finish = head[6] != 0;
+  d.newton_switch_drop = values[4];
   d.first_residual = values[0];
   d.last_drop = values[1];
   d.mach = values[2];

@@ -21,8 +21,8 @@ class CheckpointError : public std::runtime_error {
 
 struct CheckpointData {
   std::int64_t iteration = 0;
-  bool limiter_frozen = false, phi_valid = false, explicit_finish = false;
-  double first_residual = 0, last_drop = 1;
+  bool limiter_frozen = false, phi_valid = false, explicit_finish = false, newton_finish = false;
+  double first_residual = 0, last_drop = 1, newton_switch_drop = 0;
   double mach = 0, alpha_deg = 0;  ///< of the run that wrote it (informative)
   std::vector<Conserved> w;        ///< per node
   std::vector<Primitive> phi;      ///< limiter per node

@@ -1,5 +1,6 @@
 #include "cfd/solver/steady.hpp"
 
+#include "cfd/solver/block_ilu.hpp"
 #include "cfd/solver/lusgs.hpp"
 
 #include <fmt/core.h>
@@ -79,10 +80,16 @@ SteadySolver::SteadySolver(const Level& level, const FreeStream& inf, const Resi
   }
 }
 
+SteadySolver::~SteadySolver() = default;
+SteadySolver::SteadySolver(SteadySolver&&) noexcept = default;
+SteadySolver& SteadySolver::operator=(SteadySolver&&) noexcept = default;
+
 void SteadySolver::initialise_free_stream() {
   std::fill(w_.begin(), w_.end(), inf_.conserved());
   iteration_ = 0;
   explicit_finish_ = false;
+  newton_ = false;
+  newton_switch_drop_ = 0;
   first_ = 0;
   last_drop_ = 1;
   work_units_ = 0;
@@ -271,7 +278,9 @@ IterationReport SteadySolver::iterate() {
       if (settings_.smoothing > 0) smooth();
       if (stage == 0) rep.rho_l2 = residual_norm();
     };
-    if (settings_.scheme == TimeScheme::lusgs && !explicit_finish_ && !coarse_.empty()) {
+    if (newton_) {
+      newton_step(rep);
+    } else if (settings_.scheme == TimeScheme::lusgs && !explicit_finish_ && !coarse_.empty()) {
       multigrid_cycle(rep);
     } else if (settings_.scheme == TimeScheme::lusgs && !explicit_finish_) {
       spectral_radius(*level_, w_, lambda_);
@@ -320,6 +329,13 @@ IterationReport SteadySolver::iterate() {
   if (settings_.freeze_limiter_drop > 0 && rep.drop < settings_.freeze_limiter_drop && ws_.phi_valid)
     ws_.limiter_frozen = true;
   rep.limiter_frozen = ws_.limiter_frozen;
+  // Newton needs a smooth residual: the limiter frozen, or none in use.
+  const bool smooth_residual = ws_.limiter_frozen || ropt_.limiter == Limiter::none || ropt_.order < 2 ||
+                               ropt_.flux == FluxScheme::jst;
+  if (!newton_ && settings_.newton_finish_drop > 0 && rep.drop < settings_.newton_finish_drop && smooth_residual) {
+    newton_ = true;
+    newton_switch_drop_ = rep.drop;
+  }
   if (settings_.scheme == TimeScheme::lusgs && settings_.explicit_finish_drop > 0 && rep.drop < settings_.explicit_finish_drop)
     explicit_finish_ = true;
   return rep;
@@ -331,6 +347,8 @@ CheckpointData SteadySolver::checkpoint() const {
   d.limiter_frozen = ws_.limiter_frozen;
   d.phi_valid = ws_.phi_valid;
   d.explicit_finish = explicit_finish_;
+  d.newton_finish = newton_;
+  d.newton_switch_drop = newton_switch_drop_;
   d.first_residual = first_;
   d.last_drop = last_drop_;
   d.mach = inf_.mach;
@@ -349,6 +367,8 @@ void SteadySolver::restore(CheckpointData d) {
   ws_.limiter_frozen = d.limiter_frozen;
   ws_.phi_valid = d.phi_valid;
   explicit_finish_ = d.explicit_finish;
+  newton_ = d.newton_finish;
+  newton_switch_drop_ = d.newton_switch_drop;
   first_ = d.first_residual;
   last_drop_ = d.last_drop;
 }

@@ -16,9 +16,12 @@
 
 #include "cfd/solver/checkpoint.hpp"
 #include "cfd/solver/agglomeration.hpp"
+#include "cfd/solver/fgmres.hpp"
 #include "cfd/solver/residual.hpp"
 
 namespace cfd::solver {
+
+class BlockIlu;  // block_ilu.hpp
 
 enum class TimeScheme : std::uint8_t {
   rk5,  ///< 5 stages, coefficients 0.0695 0.1602 0.2898 0.5060 1 (Blazek, Table 6.1, 2nd-order upwind), CFL ~ 2-3
@@ -47,6 +50,15 @@ struct SteadySettings {
   /// the slab's layers); rk5 from there reaches 1e-7 but then oscillates too (measured, not cured).
   double explicit_finish_drop = 0.0;
   double explicit_cfl = 2.0;
+  /// Newton–Krylov finish (Knoll & Keyes 2004): below this drop, once the limiter is frozen (the
+  /// residual is then a fixed smooth function), every iteration is one inexact Newton step on
+  /// V/dt + dR/dw by FGMRES, with Jacobian-vector products by finite differences of the residual
+  /// and an ILU(0) of the first-order Roe Jacobian as preconditioner (0: never). newton_step.cpp.
+  double newton_finish_drop = 0;
+  double newton_cfl = 100;           ///< pseudo-time CFL at the switch; then cfl * switch drop / drop (SER)
+  double newton_cfl_max = 1e3;       ///< upper bound of that CFL (higher: the ILU(0)-preconditioned Krylov solves stagnate)
+  int newton_krylov = 20;            ///< Krylov vectors per Newton step (one cycle, no restart)
+  double newton_tolerance = 0.01;    ///< relative linear residual at which a Newton step stops
   /// FAS multigrid (Jameson 1983; Mavriplis 1995 for agglomerated levels): grid levels including
   /// the fine one (1: single grid). Needs scheme = lusgs (LU-SGS smooths on every level); one
   /// iterate() is then one cycle. Coarse levels: first-order residual, agglomerated per layer.
@@ -74,11 +86,17 @@ struct IterationReport {
   double rho_l2 = 0;      ///< sqrt(mean_i (R_rho,i / V_i)^2) at the start of the iteration
   double drop = 1;        ///< rho_l2 / rho_l2 of iteration 1
   bool limiter_frozen = false;
+  bool newton = false;           ///< a Newton–Krylov step
+  int krylov_iterations = 0;     ///< its Krylov vectors
+  double linear_residual = 0;    ///< its relative linear residual (the Arnoldi estimate)
 };
 
 class SteadySolver {
  public:
   SteadySolver(const Level& level, const FreeStream& inf, const ResidualOptions& residual, const SteadySettings& settings);
+  ~SteadySolver();
+  SteadySolver(SteadySolver&&) noexcept;
+  SteadySolver& operator=(SteadySolver&&) noexcept;
 
   void initialise_free_stream();
   std::span<Conserved> state() { return w_; }
@@ -96,6 +114,7 @@ class SteadySolver {
   double last_drop() const { return last_drop_; }
   bool converged() const { return iteration_ > 0 && last_drop_ <= settings_.residual_drop; }
   bool explicit_finish() const { return explicit_finish_; }
+  bool newton_finish() const { return newton_; }
   /// Work done so far, in fine-grid LU-SGS iterations (1 WU = one fine residual + sweep): every
   /// LU-SGS iteration on level l counts n_l / n_0, a residual evaluated on its own 0.65 n_l / n_0
   /// (its measured share of an iteration). Coarse work counts by node ratio, although a coarse
@@ -126,6 +145,7 @@ class SteadySolver {
   /// The rho residual's L2 over the owned nodes (DivergenceError if not finite).
   double residual_norm() const;
   void multigrid_cycle(IterationReport& rep);
+  void newton_step(IterationReport& rep);  ///< newton_step.cpp
   void coarse_cycle(int l);  ///< FAS on coarse level l with its state and forcing set
   ProlongationSmoothing prolongation_smoothing() const;
 
@@ -150,6 +170,14 @@ class SteadySolver {
   std::vector<double> lambda_, edge_lambda_, diag_;
   std::vector<int> sym_vertices_;
   bool explicit_finish_ = false;  ///< switched from LU-SGS to rk5 (sticky; in the checkpoint)
+  bool newton_ = false;           ///< switched to the Newton–Krylov finish (sticky; in the checkpoint)
+  double newton_switch_drop_ = 0; ///< the drop at the switch (SER reference; in the checkpoint)
+  /// Newton–Krylov scratch: residual workspace of the Jacobian products (phi copied, frozen), the
+  /// Krylov basis, the preconditioner, and node vectors.
+  Workspace jws_;
+  FgmresWorkspace krylov_;
+  std::unique_ptr<BlockIlu> ilu_;
+  std::vector<Conserved> r_base_, rhs_, dw_newton_, w_pert_, r_pert_, v_halo_;
   int iteration_ = 0;
   double first_ = 0, last_drop_ = 1;
   double work_units_ = 0;

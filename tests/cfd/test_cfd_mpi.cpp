@@ -214,6 +214,35 @@ TEST_CASE("cfd-mpi: lu-sgs on 2 ranks reaches the one-rank forces to the converg
                       one.forces["CL"].get<double>(), two.forces["CL"].get<double>()));
 }
 
+TEST_CASE("cfd-mpi: the newton finish on 2 ranks converges to the one-rank solution" * doctest::test_suite("cfd-mpi")) {
+  if (!cfd::parallel::built_with_mpi()) {
+    MESSAGE("built without MPI: skipped");
+    return;
+  }
+  // First order: no limiter, so one discrete solution whatever the path. Each rank's ILU(0) covers
+  // its own layers (block Jacobi at the cut), so the Newton steps differ, but both runs go to a drop
+  // of 1e-11 and must then agree far below the LU-SGS test above: to 1e-8 in CL and CD.
+  const fs::path f = write_case("aerobif-test-mpi-newton.toml", kSlab);
+  const fs::path base = fs::temp_directory_path() / "aerobif-test-mpi-newton";
+  fs::remove_all(base);
+  fs::create_directories(base);
+  const std::string args =
+      "--set cfd.solver.scheme=\\\"lusgs\\\" --set cfd.solver.cfl=20 --set cfd.solver.lusgs_omega=1.1 "
+      "--set cfd.flow.mach=0.5 --set cfd.solver.order=1 --set cfd.solver.residual_drop=1e-11 "
+      "--set cfd.solver.newton_finish_drop=1e-3 --set cfd.solver.max_iterations=3000";
+  const Run one = run_on(0, f, base / "serial", args);
+  const Run two = run_on(2, f, base / "ranks2", args);
+  REQUIRE(one.code == 0);
+  REQUIRE(two.code == 0);
+  MESSAGE(fmt::format("Newton to 1e-11: {} iterations on 1 rank, {} on 2; CL {:.12f} vs {:.12f}",
+                      one.forces["iterations"].get<int>(), two.forces["iterations"].get<int>(),
+                      one.forces["CL"].get<double>(), two.forces["CL"].get<double>()));
+  CHECK(one.forces["residual_drop"].get<double>() <= 1e-11);
+  CHECK(two.forces["residual_drop"].get<double>() <= 1e-11);
+  CHECK(std::abs(two.forces["CL"].get<double>() - one.forces["CL"].get<double>()) <= 1e-8);
+  CHECK(std::abs(two.forces["CD"].get<double>() - one.forces["CD"].get<double>()) <= 1e-8);
+}
+
 TEST_CASE("cfd-mpi: more ranks than the layers allow is bad input" * doctest::test_suite("cfd-mpi")) {
   if (!cfd::parallel::built_with_mpi()) {
     MESSAGE("built without MPI: skipped");

@@ -134,6 +134,7 @@ TEST_CASE("cfd-validation-long: AR 6 wing at M 0.3 has CL within 3 percent of He
                       r.forces["mesh"]["nodes"].get<int>(), r.forces["iterations"].get<int>(), r.forces["seconds"].get<double>(),
                       r.forces["residual_drop"].get<double>(), cl, helmbold, 100 * (cl / helmbold - 1), r.forces["CD"].get<double>()));
   CHECK(r.code == 0);
+  CHECK(r.forces["residual_drop"].get<double>() <= 1e-8);  // the case's Newton finish (LU-SGS alone stalls at 1.4e-6)
   CHECK(cl == doctest::Approx(helmbold).epsilon(0.03));
   check_span_loading(r.forces, 3.0, 1.0);
 }
@@ -161,9 +162,9 @@ TEST_CASE("cfd-validation-long: NACA 0012 M 0.5 CD falls at second order on the 
 TEST_CASE("cfd-validation-long: Goland wing at M 0.7 converges with CL within 5 percent of Helmbold and the span loading falls to zero at the tip" *
           doctest::test_suite("cfd-validation-long") * doctest::skip()) {
   // 4 % parabolic arc, 6.096 m x 1.8288 m half wing (A = 6.67), alpha = 1 deg: Helmbold with
-  // Prandtl-Glauert 5.847 / rad, CL = 0.10205. Measured 0.09923 (-2.8 %) at a drop of 2e-5 (~2 900
-  // iterations); the residual goes on falling slowly (4.2e-6 after 4 000), the forces do not move in
-  // the fourth digit after 6e-5. 5 %: the sharp leading edge on 96 points around loses some lift.
+  // Prandtl-Glauert 5.847 / rad, CL = 0.10205. Measured 0.09901 (-3.0 %) at a drop of 1e-8 (Newton
+  // from the limiter's freezing at ~2 050 iterations, 1e-8 by ~2 070; LU-SGS alone was at 4.2e-6
+  // after 4 000). 5 %: the sharp leading edge on 96 points around loses some lift.
   const CaseRun r = run_case("cfd-goland-m07", "cfd-goland-m07");
   const double cl = r.forces["CL"].get<double>();
   const double helmbold = helmbold_cl_alpha(2 * 6.096 / 1.8288, 0.7) * std::numbers::pi / 180;
@@ -172,7 +173,7 @@ TEST_CASE("cfd-validation-long: Goland wing at M 0.7 converges with CL within 5 
                       r.forces["residual_drop"].get<double>(), cl, helmbold, 100 * (cl / helmbold - 1), r.forces["CD"].get<double>()));
   CHECK(r.code == 0);
   CHECK(r.forces["converged"] == true);
-  CHECK(r.forces["residual_drop"].get<double>() <= 2e-5);
+  CHECK(r.forces["residual_drop"].get<double>() <= 1e-8);  // the case's Newton finish
   CHECK(cl > 0);
   CHECK(cl == doctest::Approx(helmbold).epsilon(0.05));
   check_span_loading(r.forces, 6.096, 1.8288);

@@ -285,11 +285,16 @@ TEST_CASE("cfd-solver-long: NACA 0012 M 0.5 at 1.25 deg CI slab converges to 1e-
   CHECK(r.forces.CL <= 0.18);
 }
 
-TEST_CASE("cfd-solver-long: NACA 0012 M 0.8 at 1.25 deg CI slab has CL and CD in the targets bands" *
+TEST_CASE("cfd-solver-long: NACA 0012 M 0.8 at 1.25 deg CI slab converges to 1e-8 with CL and CD in the targets bands" *
           doctest::test_suite("cfd-solver-long") * doctest::skip()) {
-  const Run r = solve(cfd_test::ci_slab().mesh, {.mach = 0.8, .alpha_deg = 1.25}, lusgs(8000));
+  // LU-SGS alone stalls between 1e-6 and 1e-5 here; the Newton finish from the limiter's freezing
+  // takes it to 1e-8 (cfd/README.md).
+  solver::SteadySettings st = lusgs(8000);
+  st.newton_finish_drop = 1e-4;
+  const Run r = solve(cfd_test::ci_slab().mesh, {.mach = 0.8, .alpha_deg = 1.25}, st);
   MESSAGE(fmt::format("{} iterations ({:.1f} s) to a drop of {:.2e}: CL = {:.5f}, CD = {:.5f}, CM = {:.5f}",
                       r.iterations, r.seconds, r.drop, r.forces.CL, r.forces.CD, r.forces.CM));
+  CHECK(r.drop <= 1e-8);
   CHECK(r.forces.CL >= 0.32);
   CHECK(r.forces.CL <= 0.37);
   CHECK(r.forces.CD >= 0.019);

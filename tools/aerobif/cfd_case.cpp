@@ -201,7 +201,8 @@ CfdCase read_case(const std::string& path, const toml::table& root) {
   s.only({"scheme", "cfl", "flux", "jst_k2", "jst_k4", "order", "limiter", "limiter_k", "freeze_limiter_drop", "entropy_fix", "smoothing",
           "lusgs_omega", "explicit_finish_drop", "explicit_cfl", "max_iterations", "residual_drop", "checkpoint_every", "print_every",
           "multigrid_levels", "multigrid_cycle", "multigrid_pre_smoothing", "multigrid_post_smoothing",
-          "multigrid_correction_smoothing"});
+          "multigrid_correction_smoothing", "newton_finish_drop", "newton_cfl", "newton_cfl_max", "newton_krylov",
+          "newton_tolerance"});
   const std::string scheme = s.string("scheme", "lusgs");
   if (scheme == "lusgs") c.steady.scheme = cs::TimeScheme::lusgs;
   else if (scheme == "rk5") c.steady.scheme = cs::TimeScheme::rk5;
@@ -256,6 +257,19 @@ CfdCase read_case(const std::string& path, const toml::table& root) {
   if (c.steady.multigrid_pre_smoothing + c.steady.multigrid_post_smoothing == 0)
     s.fail("multigrid_post_smoothing", "pre + post smoothing must be >= 1");
   c.steady.multigrid_correction_smoothing = int(s.integer("multigrid_correction_smoothing", 2, 0, 10));
+  c.steady.newton_finish_drop = s.number("newton_finish_drop", 0);
+  if (c.steady.newton_finish_drop < 0 || c.steady.newton_finish_drop >= 1)
+    s.fail("newton_finish_drop", "must be in [0, 1) (0: never)");
+  if (c.steady.newton_finish_drop > 0 && c.residual.order == 2 && c.residual.flux == cs::FluxScheme::roe &&
+      c.residual.limiter != cs::Limiter::none && c.steady.freeze_limiter_drop < c.steady.newton_finish_drop)
+    s.fail("newton_finish_drop", fmt::format("must be <= freeze_limiter_drop ({:g}): Newton needs the limiter frozen",
+                                             c.steady.freeze_limiter_drop));
+  c.steady.newton_cfl = s.positive("newton_cfl", 100);
+  c.steady.newton_cfl_max = s.positive("newton_cfl_max", 1000);
+  if (c.steady.newton_cfl_max < c.steady.newton_cfl) s.fail("newton_cfl_max", "must be >= newton_cfl");
+  c.steady.newton_krylov = int(s.integer("newton_krylov", 20, 1, 1000));
+  c.steady.newton_tolerance = s.positive("newton_tolerance", 0.01);
+  if (c.steady.newton_tolerance >= 1) s.fail("newton_tolerance", "must be < 1 (a relative linear residual)");
   c.checkpoint_every = int(s.integer("checkpoint_every", 500, 1, 100'000'000));
   c.print_every = int(s.integer("print_every", 100, 1, 100'000'000));
 

@@ -265,9 +265,11 @@ int run_cfd_on_ranks(const CfdOptions& opt) {
     hist << fmt::format("{},{:.9e},{:.9e},{:.9g},{:.9g},{:.9g},{:.4f}\n", rep.iteration, rep.rho_l2, rep.drop, forces.CL,
                         forces.CD, forces.CM, seconds() - t_solve0);
     hist.flush();
-    if (!opt.quiet && (rep.iteration % c.print_every == 0 || rep.iteration == 1))
+    if (!opt.quiet && (rep.iteration % c.print_every == 0 || rep.iteration == 1 || rep.newton))
       fmt::print("  {:6d}  rho L2 {:.3e}  drop {:.3e}  CL {:.5f}  CD {:.5f}  CM {:.5f}{}\n", rep.iteration, rep.rho_l2,
-                 rep.drop, forces.CL, forces.CD, forces.CM, rep.limiter_frozen ? "  (limiter frozen)" : "");
+                 rep.drop, forces.CL, forces.CD, forces.CM,
+                 rep.newton ? fmt::format("  (Newton: {} Krylov, linear {:.1e})", rep.krylov_iterations, rep.linear_residual)
+                 : rep.limiter_frozen ? "  (limiter frozen)" : "");
     if (!opt.quiet) std::fflush(stdout);
     if (rep.iteration % c.checkpoint_every == 0) save_checkpoint();
   }
