@@ -23,31 +23,46 @@ std::vector<Vec3> place_layers(const Layer& L, const MeshTopology& t, std::span<
   return x;
 }
 
+std::vector<int> layer_node_begin(const Layer& L, int n_layers, int tip_layer) {
+  std::vector<int> begin(n_layers + 1, 0);
+  const bool inside_past_tip = tip_layer >= 0 && tip_layer < n_layers - 1;
+  for (int k = 0; k < n_layers; ++k) begin[k + 1] = begin[k] + (inside_past_tip && k >= tip_layer ? L.size() : L.n_fluid);
+  return begin;
+}
+
 LayeredMesh stack_layers(const Layer& L, std::span<const SectionFrame> frames, const SectionFrame& reference,
-                         int tip_layer, Marker end_marker) {
-  const int n_layers = static_cast<int>(frames.size());
-  if (n_layers < 2) throw MeshError(fmt::format("cfd mesh: {} layers: at least 2 are needed", n_layers));
-  if (tip_layer >= 0 && L.interior_triangles.empty() && tip_layer < n_layers - 1)
+                         int tip_layer, Marker end_marker, int first_layer, int last_layer) {
+  const int n_global = static_cast<int>(frames.size());
+  if (last_layer < 0) last_layer = n_global;
+  if (n_global < 2) throw MeshError(fmt::format("cfd mesh: {} layers: at least 2 are needed", n_global));
+  if (first_layer < 0 || last_layer > n_global || last_layer - first_layer < 2)
+    throw MeshError(fmt::format("cfd mesh: layer range [{}, {}) of {} layers: at least 2 layers inside are needed",
+                                first_layer, last_layer, n_global));
+  if (tip_layer >= 0 && L.interior_triangles.empty() && tip_layer < n_global - 1)
     throw MeshError("cfd mesh: the wing has layers past the tip but the layer template has no section inside (LayerSettings::interior)");
-  for (int k = 1; k < n_layers; ++k)
+  for (int k = 1; k < n_global; ++k)
     if (!(frames[k].y > frames[k - 1].y))
       throw MeshError(fmt::format("cfd mesh: layer {} at y = {} is not beyond layer {} at y = {}", k, frames[k].y, k - 1, frames[k - 1].y));
+  // Layers [first_layer, last_layer) of the whole stack, numbered from 0: k below is local, k +
+  // first_layer global.
+  const int lo = first_layer, n_layers = last_layer - first_layer;
   auto t = std::make_shared<MeshTopology>();
-  auto has_inside = [&](int k) { return tip_layer >= 0 && tip_layer < n_layers - 1 && k >= tip_layer; };
-  t->layer_begin.assign(n_layers + 1, 0);
-  for (int k = 0; k < n_layers; ++k) t->layer_begin[k + 1] = t->layer_begin[k] + (has_inside(k) ? L.size() : L.n_fluid);
+  auto has_inside = [&](int k) { return tip_layer >= 0 && tip_layer < n_global - 1 && k + lo >= tip_layer; };
+  const std::vector<int> global_begin = layer_node_begin(L, n_global, tip_layer);
+  for (int k = 0; k <= n_layers; ++k) t->layer_begin.push_back(global_begin[k + lo] - global_begin[lo]);
   t->n_nodes = t->layer_begin[n_layers];
-  t->tip_layer = tip_layer;
+  t->tip_layer = tip_layer < 0 ? -1 : tip_layer - lo;  // may lie outside the range
+  t->first_global_layer = lo;
   t->node_layer.resize(t->n_nodes);
   t->node_local.resize(t->n_nodes);
   for (int k = 0; k < n_layers; ++k) {
-    t->layer_y.push_back(frames[k].y);
+    t->layer_y.push_back(frames[k + lo].y);
     for (int v = t->layer_begin[k]; v < t->layer_begin[k + 1]; ++v) {
       t->node_layer[v] = k;
       t->node_local[v] = v - t->layer_begin[k];
     }
   }
-  std::vector<Vec3> x = place_layers(L, *t, frames, reference);
+  std::vector<Vec3> x = place_layers(L, *t, frames.subspan(lo, n_layers), reference);
   // Cells: the layer's counter-clockwise polygons in (x, z) have their right-hand normal along -y,
   // so the base (at layer s) is taken in reverse order to point into the cell, toward layer s + 1.
   for (int s = 0; s + 1 < n_layers; ++s) {
@@ -105,10 +120,14 @@ LayeredMesh stack_layers(const Layer& L, std::span<const SectionFrame> frames, c
       bool one_layer = true;
       for (int k = 0; k < bf.vertex_count(); ++k) one_layer &= t->node_layer[bf.nodes[k]] == k0;
       if (one_layer) {
-        if (k0 == 0) bf.marker = Marker::symmetry;
-        else if (k0 == n_layers - 1) bf.marker = end_marker;
-        else if (k0 == tip_layer && bf.vertex_count() == 3) bf.marker = Marker::wall;  // the tip cap
-        else throw MeshError(fmt::format("cfd mesh: unexpected boundary face inside the span at layer {} (cell {})", k0, r.cell));
+        // The tip cap: the bottoms of the prisms over the section's inside, on the tip layer.
+        const bool cap = k0 + lo == tip_layer && t->cell_2d[r.cell] >= static_cast<int>(L.triangles.size()) &&
+                         t->cell_type(r.cell) == CellType::prism;
+        if (k0 + lo == 0) bf.marker = Marker::symmetry;
+        else if (k0 + lo == n_global - 1) bf.marker = end_marker;
+        else if (cap) bf.marker = Marker::wall;
+        else if (k0 == 0 || k0 == n_layers - 1) { i = j; continue; }  // a cut of the range: inside the whole mesh
+        else throw MeshError(fmt::format("cfd mesh: unexpected boundary face inside the span at layer {} (cell {})", k0 + lo, r.cell));
       } else {
         bool surface = true, far = true;
         for (int k = 0; k < bf.vertex_count(); ++k) {

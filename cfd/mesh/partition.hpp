@@ -2,6 +2,7 @@
 // contiguous id range and it talks to at most two neighbours (the layers on either side).
 #pragma once
 
+#include <span>
 #include <vector>
 
 #include "cfd/mesh/topology.hpp"
@@ -12,6 +13,8 @@ namespace cfd::mesh {
 /// the node counts are as even as whole layers allow (greedy cut nearest to r / n_ranks of the
 /// nodes). MeshError if there are fewer layers than ranks.
 std::vector<int> partition_layers(const MeshTopology& topology, int n_ranks);
+/// The same from the first node of every layer (layer_begin) alone.
+std::vector<int> partition_layers(std::span<const int> layer_begin, int n_ranks);
 
 /// The layers rank r holds: its own [first[r], first[r + 1]) plus `depth` halo layers on each side
 /// (fewer at the root and the far end). Where the range would end on the tip layer it takes one
@@ -22,5 +25,7 @@ struct LayerRange {
   int first, last;  ///< [first, last)
 };
 LayerRange held_layers(const MeshTopology& topology, const std::vector<int>& first, int rank, int depth);
+/// The same from the number of layers and the tip layer (-1: none) alone.
+LayerRange held_layers(int n_layers, int tip_layer, const std::vector<int>& first, int rank, int depth);
 
 }  // namespace cfd::mesh

@@ -41,38 +41,61 @@ BuiltMesh finish(Layer layer, std::span<const SectionFrame> frames, const Sectio
 
 }  // namespace
 
-BuiltMesh build_wing_mesh(const Section& section, const Planform& planform, const WingMeshSettings& st) {
+MeshLayout wing_layout(const Section& section, const Planform& planform, const WingMeshSettings& st) {
   const double c0 = planform.root_chord(), b = planform.semi_span();
   const double end = st.end_distance > 0 ? st.end_distance : st.layer.far_field_radius;
   const SpanLayers span = span_layers(b, st.n_wing_layers, st.tip_clustering, st.n_beyond_layers, b + end * c0);
   LayerSettings ls = st.layer;
   ls.interior = st.n_beyond_layers > 0;
   const auto t0 = Clock::now();
-  Layer layer = build_layer(section, ls);
-  const double seconds_layer = since(t0);
+  MeshLayout out{.layer = build_layer(section, ls)};
+  out.seconds_layer = since(t0);
   // The layer template is in root chords: scale it so the far field is R root chords everywhere.
-  std::vector<SectionFrame> frames;
-  for (double y : span.y) frames.push_back(planform.frame(y));
-  SectionFrame reference = planform.frame(0.0);
-  reference.twist = 0.0;
-  return finish(std::move(layer), frames, reference, st.n_beyond_layers > 0 ? span.tip_layer : -1, st.end_marker, seconds_layer);
+  for (double y : span.y) out.frames.push_back(planform.frame(y));
+  out.reference = planform.frame(0.0);
+  out.reference.twist = 0.0;
+  out.tip_layer = st.n_beyond_layers > 0 ? span.tip_layer : -1;
+  out.end_marker = st.end_marker;
+  return out;
 }
 
-BuiltMesh build_slab_mesh(const Section& section, const SlabSettings& st) {
+MeshLayout slab_layout(const Section& section, const SlabSettings& st) {
   if (st.n_layers < 2) throw MeshError(fmt::format("cfd mesh: slab: n_layers = {} must be >= 2", st.n_layers));
   if (!(st.thickness > 0) || !(st.chord > 0))
     throw MeshError(fmt::format("cfd mesh: slab: chord {} and thickness {} must be > 0", st.chord, st.thickness));
   LayerSettings ls = st.layer;
   ls.interior = false;
   const auto t0 = Clock::now();
-  Layer layer = build_layer(section, ls);
-  const double seconds_layer = since(t0);
+  MeshLayout out{.layer = build_layer(section, ls)};
+  out.seconds_layer = since(t0);
   // Leading edge at the origin, no twist: the slab is the aerofoil problem as written.
-  std::vector<SectionFrame> frames;
   for (int k = 0; k < st.n_layers; ++k)
-    frames.push_back(SectionFrame{.y = st.thickness * st.chord * k / (st.n_layers - 1), .chord = st.chord, .twist = 0,
-                                  .ref = Vec2(0.25 * st.chord, 0), .x_ref = 0.25});
-  return finish(std::move(layer), frames, frames[0], -1, Marker::symmetry, seconds_layer);
+    out.frames.push_back(SectionFrame{.y = st.thickness * st.chord * k / (st.n_layers - 1), .chord = st.chord, .twist = 0,
+                                      .ref = Vec2(0.25 * st.chord, 0), .x_ref = 0.25});
+  out.reference = out.frames[0];
+  out.end_marker = Marker::symmetry;
+  return out;
+}
+
+BuiltMesh build_mesh(MeshLayout l) {
+  return finish(std::move(l.layer), l.frames, l.reference, l.tip_layer, l.end_marker, l.seconds_layer);
+}
+
+std::vector<int> layout_layer_begin(const MeshLayout& l) {
+  return layer_node_begin(l.layer, static_cast<int>(l.frames.size()), l.tip_layer);
+}
+
+LayerRangeMesh build_layer_range(const MeshLayout& l, int first_layer, int last_layer) {
+  LayeredMesh lm = stack_layers(l.layer, l.frames, l.reference, l.tip_layer, l.end_marker, first_layer, last_layer);
+  return {std::move(lm.topology), std::move(lm.coordinates), first_layer, last_layer, layout_layer_begin(l)[first_layer]};
+}
+
+BuiltMesh build_wing_mesh(const Section& section, const Planform& planform, const WingMeshSettings& st) {
+  return build_mesh(wing_layout(section, planform, st));
+}
+
+BuiltMesh build_slab_mesh(const Section& section, const SlabSettings& st) {
+  return build_mesh(slab_layout(section, st));
 }
 
 }  // namespace cfd::mesh

@@ -8,6 +8,7 @@
 #include "cfd/mesh/edge_mesh.hpp"
 #include "cfd/mesh/layer.hpp"
 #include "cfd/mesh/planform.hpp"
+#include "cfd/mesh/submesh.hpp"
 
 namespace cfd::mesh {
 
@@ -51,5 +52,25 @@ struct BuiltMesh {
 
 BuiltMesh build_wing_mesh(const Section& section, const Planform& planform, const WingMeshSettings& settings);
 BuiltMesh build_slab_mesh(const Section& section, const SlabSettings& settings);
+
+/// What a mesh is stacked from, before stacking: the layer template (Gmsh has run for it), the
+/// frame of every layer, the tip and the end plane's marker. An MPI rank builds only its layers
+/// from it (build_layer_range), so no rank has to hold the whole mesh.
+struct MeshLayout {
+  Layer layer;
+  std::vector<SectionFrame> frames;
+  SectionFrame reference;
+  int tip_layer = -1;
+  Marker end_marker = Marker::far_field;
+  double seconds_layer = 0;
+};
+MeshLayout wing_layout(const Section& section, const Planform& planform, const WingMeshSettings& settings);
+MeshLayout slab_layout(const Section& section, const SlabSettings& settings);
+BuiltMesh build_mesh(MeshLayout layout);
+/// The first node of every layer of the whole mesh (its topology's layer_begin), without building it.
+std::vector<int> layout_layer_begin(const MeshLayout& layout);
+/// Layers [first_layer, last_layer) of the whole mesh of the layout, equal to extract_layers of
+/// build_mesh(layout) (same numbering, cells, faces and coordinates) without building the whole.
+LayerRangeMesh build_layer_range(const MeshLayout& layout, int first_layer, int last_layer);
 
 }  // namespace cfd::mesh

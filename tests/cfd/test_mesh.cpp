@@ -17,6 +17,7 @@
 #include "cfd/mesh/layered_mesh.hpp"
 #include "cfd/mesh/partition.hpp"
 #include "cfd/mesh/quality.hpp"
+#include "cfd/mesh/submesh.hpp"
 #include "cfd/mesh/vtu.hpp"
 #include "cfd/mesh/wing_mesh.hpp"
 
@@ -400,6 +401,66 @@ TEST_CASE("layers split into contiguous rank ranges of nearly equal size") {
     CHECK(largest <= t.n_nodes / n + max_layer);
   }
   CHECK_THROWS_AS(partition_layers(t, 20), MeshError);
+}
+
+TEST_CASE("a rank's layers built from the layout are the layers cut from the whole mesh") {
+  // What lets an MPI rank build only its layers: every range [a, b) of a wing with layers past the
+  // tip (so ranges that start, end or straddle the tip layer, the root and the far end) and of a
+  // slab must come out exactly as extract_layers cuts it from the whole mesh: same numbering, cells,
+  // boundary faces and markers, edges and coordinates (bit for bit: the dual metrics then are too).
+  WingMeshSettings ws;
+  ws.layer.o_grid = {.n_normal = 6, .first_height = 1e-2, .growth = 1.4};
+  ws.layer.far_field_radius = 8;
+  ws.n_wing_layers = 4;
+  ws.n_beyond_layers = 3;
+  SlabSettings ss;
+  ss.layer.o_grid = {.n_normal = 6, .first_height = 1e-2, .growth = 1.4};
+  ss.layer.far_field_radius = 8;
+  ss.n_layers = 5;
+  for (const bool slab : {false, true}) {
+    const MeshLayout layout = slab ? slab_layout(naca4("0012", 48), ss)
+                                   : wing_layout(naca4("0012", 48), Planform::rectangular(1.0, 2.0), ws);
+    const BuiltMesh whole = build_mesh(layout);
+    const MeshTopology& t = whole.mesh.topology();
+    CHECK(layout_layer_begin(layout) == t.layer_begin);
+    const int n = int(t.layer_begin.size()) - 1;
+    for (int a = 0; a < n; ++a)
+      for (int b = a + 2; b <= n; ++b) {
+        // A range ending on the tip layer is never held (held_layers takes one more): the tip cap's
+        // faces lie on it, but their cells above do not.
+        if (t.tip_layer >= 0 && b - 1 == t.tip_layer && b < n) continue;
+        CAPTURE(slab);
+        CAPTURE(a);
+        CAPTURE(b);
+        const LayerRangeMesh cut = extract_layers(t, whole.mesh.coordinates(), a, b);
+        const LayerRangeMesh built = build_layer_range(layout, a, b);
+        const MeshTopology &c = *cut.topology, &d = *built.topology;
+        CHECK(built.first_node == cut.first_node);
+        CHECK(built.coordinates == cut.coordinates);
+        CHECK(d.n_nodes == c.n_nodes);
+        CHECK(d.layer_begin == c.layer_begin);
+        CHECK(d.layer_y == c.layer_y);
+        CHECK(d.tip_layer == c.tip_layer);
+        CHECK(d.first_global_layer == c.first_global_layer);
+        CHECK(d.node_layer == c.node_layer);
+        CHECK(d.node_local == c.node_local);
+        CHECK(d.hexahedra == c.hexahedra);
+        CHECK(d.prisms == c.prisms);
+        CHECK(d.cell_slab == c.cell_slab);
+        CHECK(d.cell_2d == c.cell_2d);
+        REQUIRE(d.boundary_faces.size() == c.boundary_faces.size());
+        bool faces_equal = true;
+        for (std::size_t f = 0; f < c.boundary_faces.size(); ++f)
+          faces_equal &= d.boundary_faces[f].nodes == c.boundary_faces[f].nodes &&
+                         d.boundary_faces[f].marker == c.boundary_faces[f].marker;
+        CHECK(faces_equal);
+        CHECK(d.edges.size() == c.edges.size());
+        bool edges_equal = d.edges.size() == c.edges.size();
+        for (std::size_t e = 0; edges_equal && e < c.edges.size(); ++e)
+          edges_equal = d.edges[e].n0 == c.edges[e].n0 && d.edges[e].n1 == c.edges[e].n1;
+        CHECK(edges_equal);
+      }
+  }
 }
 
 }  // TEST_SUITE

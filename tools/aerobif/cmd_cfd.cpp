@@ -81,26 +81,36 @@ struct RankPart {
   int send_below = 0, send_above = 0;   // owned layers copied into the neighbours' halos
 };
 
-/// The partition and this rank's part of the mesh (nothing to cut on one rank). Every rank checks
-/// every rank, so all refuse alike and none is left waiting for another.
-RankPart split_for_ranks(const std::string& path, const cm::EdgeMesh& global_mesh, int rank, int n_ranks) {
-  const cm::MeshTopology& global_topology = global_mesh.topology();
-  const int n_layers = int(global_topology.layer_begin.size()) - 1;
+/// A mesh error seen on some ranks only (each builds other layers; rank 0 also the whole mesh):
+/// all ranks stop together, each naming what it saw (rank 0's line is the one printed).
+void throw_if_any_rank_failed(const std::string& path, const std::string& error) {
+  if (cp::max_over_ranks(error.empty() ? 0.0 : 1.0) > 0)
+    throw InputError(path, "cfd.mesh", error.empty() ? "the mesh failed on another rank" : error);
+}
+
+/// The partition and this rank's part of the mesh (nothing to cut on one rank), built from the
+/// layout alone: a rank stacks only the layers it holds, so no rank but 0 (which writes the whole
+/// mesh's files) ever holds the whole mesh. Every rank checks every rank, so all refuse alike and
+/// none is left waiting for another.
+RankPart split_for_ranks(const std::string& path, const cm::MeshLayout& layout, int rank, int n_ranks) {
+  const std::vector<int> layer_begin = cm::layout_layer_begin(layout);
+  const int n_layers = int(layer_begin.size()) - 1;
   RankPart part;
   part.first = {0, n_layers};
   if (n_ranks == 1) return part;
+  // Gmsh ran on every rank: the layer templates must be the same.
   double h = 0;
-  for (const cm::Vec3& x : global_mesh.coordinates()) h += x.x() + 2 * x.y() + 3 * x.z();
+  for (const cm::Vec2& p : layout.layer.points) h += p.x() + 2 * p.y();
+  h += layout.layer.points.size();
   if (cp::max_over_ranks(h) != -cp::max_over_ranks(-h))
     throw InputError(path, "cfd.mesh", "the ranks built different meshes (Gmsh not deterministic here?)");
   try {
-    part.first = cm::partition_layers(global_topology, n_ranks);
+    part.first = cm::partition_layers(layer_begin, n_ranks);
   } catch (const cm::MeshError& e) {
     throw InputError(path, "cfd.mesh", fmt::format("{} on {} ranks", e.what(), n_ranks));
   }
-  // Every rank checks every rank, so all refuse alike (none is left waiting for another).
   std::vector<cm::LayerRange> held(n_ranks);
-  for (int r = 0; r < n_ranks; ++r) held[r] = cm::held_layers(global_topology, part.first, r, RankPart::halo_depth);
+  for (int r = 0; r < n_ranks; ++r) held[r] = cm::held_layers(n_layers, layout.tip_layer, part.first, r, RankPart::halo_depth);
   for (int r = 0; r < n_ranks; ++r) {
     const int owned = part.first[r + 1] - part.first[r];
     const int need = std::max({RankPart::halo_depth, r > 0 ? held[r - 1].last - part.first[r] : 0,
@@ -111,11 +121,17 @@ RankPart split_for_ranks(const std::string& path, const cm::EdgeMesh& global_mes
                                    "least {} (use fewer ranks or more layers)",
                                    n_layers, n_ranks, r, owned, need));
   }
-  part.range.emplace(cm::extract_layers(global_topology, global_mesh.coordinates(), held[rank].first, held[rank].last));
+  std::string error;
+  try {
+    part.range.emplace(cm::build_layer_range(layout, held[rank].first, held[rank].last));
+    part.mesh.emplace(part.range->topology, part.range->coordinates);
+  } catch (const cm::MeshError& e) {
+    error = e.what();
+  }
+  throw_if_any_rank_failed(path, error);
   // What the neighbours hold of this rank's layers.
   part.send_below = rank > 0 ? held[rank - 1].last - part.first[rank] : 0;
   part.send_above = rank + 1 < n_ranks ? part.first[rank + 1] - held[rank + 1].first : 0;
-  part.mesh.emplace(part.range->topology, part.range->coordinates);
   return part;
 }
 
@@ -132,23 +148,26 @@ int run_cfd_on_ranks(const CfdOptions& opt) {
 
   const auto t_start = std::chrono::steady_clock::now();
   auto seconds = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count(); };
+  // Every rank makes the layer template (Gmsh, one layer: small) and stacks its own layers; rank 0
+  // also the whole mesh, whose files it writes (one rank: only the whole mesh).
+  std::optional<cm::MeshLayout> layout;
   std::optional<cm::BuiltMesh> built;
+  std::string mesh_error;
   try {
-    built.emplace(c.quasi_2d ? cm::build_slab_mesh(c.section, c.slab)
-                             : cm::build_wing_mesh(c.section, cm::Planform(c.stations), c.wing));
+    layout.emplace(c.quasi_2d ? cm::slab_layout(c.section, c.slab)
+                              : cm::wing_layout(c.section, cm::Planform(c.stations), c.wing));
+    if (root) built.emplace(cm::build_mesh(*layout));
   } catch (const cm::MeshError& e) {
-    throw InputError(path, "cfd.mesh", e.what());
+    mesh_error = e.what();
   }
+  throw_if_any_rank_failed(path, mesh_error);
+  RankPart part = split_for_ranks(path, *layout, rank, n_ranks);
+  const int n_layers = int(part.first.back());
+  const int n_global_nodes = cm::layout_layer_begin(*layout).back();
+  layout.reset();
   const double t_mesh = seconds();
-  const cm::EdgeMesh& global_mesh = built->mesh;
-  const int n_layers = int(global_mesh.topology().layer_begin.size()) - 1;
-
-  // Every rank meshes the whole wing (Gmsh in its own temporary directory) and keeps its layers.
-  RankPart part = split_for_ranks(path, global_mesh, rank, n_ranks);
-  const int n_global_nodes = global_mesh.n_nodes();
-  const cm::EdgeMesh& mesh = n_ranks > 1 ? *part.mesh : global_mesh;
-  const std::size_t n_global_edges = global_mesh.edges().size();
-  if (!root) built.reset();  // only rank 0 writes the whole mesh's files; global_mesh is gone here
+  const cm::EdgeMesh& mesh = n_ranks > 1 ? *part.mesh : built->mesh;
+  const std::size_t n_global_edges = root ? built->mesh.edges().size() : 0;
   if (root) {
     fs::create_directories(dir);
     write_atomically(dir / "case.toml", resolved);
@@ -168,7 +187,7 @@ int run_cfd_on_ranks(const CfdOptions& opt) {
   }
   // Rank 0 writes the files of the whole mesh: the states are gathered onto its global level.
   std::optional<cs::Level> global_level;
-  if (root && n_ranks > 1) global_level.emplace(global_mesh);
+  if (root && n_ranks > 1) global_level.emplace(built->mesh);
   const cs::Level& output_level = global_level ? *global_level : level;
 
   cs::SteadySolver solver(level, c.inf, c.residual, c.steady);
@@ -278,6 +297,11 @@ int run_cfd_on_ranks(const CfdOptions& opt) {
   save_checkpoint();
   // Memory: the sum over ranks, and the largest rank (rank 0 also holds the whole mesh to write it).
   const double mem = peak_memory_bytes(), mem_sum = cp::sum_over_ranks(mem), mem_max = cp::max_over_ranks(mem);
+  // Per rank: peak memory and nodes held (own + halo), to see that a rank's memory follows its layers.
+  const double mine[2] = {mem, double(mesh.n_nodes())};
+  const std::vector<std::byte> per_rank_bytes = cp::gather_to_root(std::as_bytes(std::span<const double>(mine)));
+  std::vector<double> per_rank(per_rank_bytes.size() / sizeof(double));
+  std::memcpy(per_rank.data(), per_rank_bytes.data(), per_rank_bytes.size());
   std::vector<cs::Conserved> w_out;
   if (n_ranks > 1) {
     w_out = gather_owned(std::vector<cs::Conserved>(solver.state().begin(), solver.state().end()), level);
@@ -308,6 +332,8 @@ int run_cfd_on_ranks(const CfdOptions& opt) {
   j["ranks"] = n_ranks;
   j["peak_memory"] = {{"bytes_all_ranks", mem_sum}, {"bytes_largest_rank", mem_max},
                       {"bytes_per_node", mem_sum / n_global_nodes}};
+  for (std::size_t r = 0; r + 1 < per_rank.size(); r += 2)
+    j["peak_memory"]["ranks"].push_back({{"bytes", per_rank[r]}, {"held_nodes", per_rank[r + 1]}});
   j["rank_first_layers"] = part.first;
   j["seconds"] = t_solve;
   j["seconds_per_iteration"] = solver.iteration() > it0 ? t_solve / (solver.iteration() - it0) : 0.0;
