@@ -26,6 +26,11 @@ aerobif_test_area(tools aerobif_lib)
 aerobif_test_area(integrate cont_integrate models)
 aerobif_test_area(optimize aerobif_lib)
 aerobif_test_area(cfd cfd_mesh cfd_solver cfd_parallel nlohmann_json::nlohmann_json)
+if(TARGET test_cfd AND CGNS_INCLUDE_DIR AND CGNS_LIBRARY)  # the CGNS output is read back with libcgns
+  target_include_directories(test_cfd PRIVATE ${CGNS_INCLUDE_DIR})
+  target_link_libraries(test_cfd PRIVATE ${CGNS_LIBRARY})
+  target_compile_definitions(test_cfd PRIVATE AEROBIF_WITH_CGNS)
+endif()
 
 # Dependency rule: models/ and cfd/ never include the continuation engine.
 add_test(NAME "deps: models and cfd do not include cont"

@@ -14,6 +14,8 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+
+#include "cfd/solver/cgns_output.hpp"
 #include <string>
 
 namespace fs = std::filesystem;
@@ -118,6 +120,7 @@ TEST_CASE("cfd-command: a run writes its files and a restarted run ends where an
   CHECK(r.err.find("not converged") != std::string::npos);
   for (const char* file : {"history.csv", "forces.json", "surface_cp.csv", "solution.vtu", "checkpoint.bin", "case.toml"})
     CHECK(fs::exists(whole / file));
+  CHECK(fs::exists(whole / "solution.cgns") == cfd::solver::cgns_available());
   const auto j = read_json(whole / "forces.json");
   for (const char* key : {"CL", "CD", "CM", "iterations", "residual_drop", "span_loading"}) CHECK(j.contains(key));
   CHECK(j["iterations"] == 40);

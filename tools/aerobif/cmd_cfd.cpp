@@ -23,6 +23,7 @@
 #include "cfd/mesh/partition.hpp"
 #include "cfd/mesh/submesh.hpp"
 #include "cfd/parallel/ranks.hpp"
+#include "cfd/solver/cgns_output.hpp"
 #include "cfd/solver/forces.hpp"
 #include "cfd/solver/output.hpp"
 
@@ -311,6 +312,7 @@ int run_cfd_on_ranks(const CfdOptions& opt) {
   const std::span<const cs::Conserved> w_all = n_ranks > 1 ? std::span<const cs::Conserved>(w_out) : solver.state();
   cs::write_surface_cp(dir / "surface_cp.csv", output_level, w_all, c.inf);
   cs::write_solution_vtu(dir / "solution.vtu", output_level, w_all, c.inf);
+  if (cs::cgns_available()) cs::write_solution_cgns(dir / "solution.cgns", output_level, w_all, c.inf);
 
   json j;
   j["case"] = path;
