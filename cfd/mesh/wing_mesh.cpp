@@ -48,7 +48,8 @@ MeshLayout wing_layout(const Section& section, const Planform& planform, const W
   LayerSettings ls = st.layer;
   ls.interior = st.n_beyond_layers > 0;
   const auto t0 = Clock::now();
-  MeshLayout out{.layer = build_layer(section, ls)};
+  MeshLayout out;
+  out.layer = build_layer(section, ls);
   out.seconds_layer = since(t0);
   // The layer template is in root chords: scale it so the far field is R root chords everywhere.
   for (double y : span.y) out.frames.push_back(planform.frame(y));
@@ -66,7 +67,8 @@ MeshLayout slab_layout(const Section& section, const SlabSettings& st) {
   LayerSettings ls = st.layer;
   ls.interior = false;
   const auto t0 = Clock::now();
-  MeshLayout out{.layer = build_layer(section, ls)};
+  MeshLayout out;
+  out.layer = build_layer(section, ls);
   out.seconds_layer = since(t0);
   // Leading edge at the origin, no twist: the slab is the aerofoil problem as written.
   for (int k = 0; k < st.n_layers; ++k)
