@@ -28,10 +28,6 @@ std::vector<int> partition_layers(std::span<const int> layer_begin, int n_ranks)
   return first;
 }
 
-LayerRange held_layers(const MeshTopology& t, const std::vector<int>& first, int rank, int depth) {
-  return held_layers(static_cast<int>(t.layer_begin.size()) - 1, t.tip_layer, first, rank, depth);
-}
-
 LayerRange held_layers(int n_layers, int tip_layer, const std::vector<int>& first, int rank, int depth) {
   LayerRange r{std::max(0, first[rank] - depth), std::min(n_layers, first[rank + 1] + depth)};
   if (tip_layer >= 0 && r.last - 1 == tip_layer && r.last < n_layers) ++r.last;

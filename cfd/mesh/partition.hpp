@@ -24,8 +24,7 @@ std::vector<int> partition_layers(std::span<const int> layer_begin, int n_ranks)
 struct LayerRange {
   int first, last;  ///< [first, last)
 };
-LayerRange held_layers(const MeshTopology& topology, const std::vector<int>& first, int rank, int depth);
-/// The same from the number of layers and the tip layer (-1: none) alone.
+/// n_layers, tip_layer (-1: none): of the whole mesh.
 LayerRange held_layers(int n_layers, int tip_layer, const std::vector<int>& first, int rank, int depth);
 
 }  // namespace cfd::mesh

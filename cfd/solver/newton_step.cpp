@@ -22,31 +22,19 @@ namespace cfd::solver {
 
 namespace {
 
-/// Cost of a residual evaluated on its own, in LU-SGS iterations (as in steady.cpp).
-constexpr double kResidualWork = 0.65;
 /// Cost of one ILU(0) solve, in LU-SGS iterations: 0.23 on the CI slab, 0.49 on the AR 6 wing
 /// (cfd_solver_bench); the larger one counts.
 constexpr double kIluSolveWork = 0.5;
 /// Cost of assembling and factoring the ILU(0), in LU-SGS iterations: 5.6 on both (same bench).
 constexpr double kIluFactorWork = 5.6;
 
-void remove_normal_part(const Level& level, std::span<const int> sym_vertices, std::span<Conserved> v) {
-  const auto bv = level.boundary_vertices();
-  const auto barea = level.boundary_areas();
-  for (int s : sym_vertices) {
-    const mesh::Vec3 n = barea[s].normalized();
-    Conserved& x = v[bv[s].node];
-    const double mn = x[1] * n[0] + x[2] * n[1] + x[3] * n[2];
-    for (int k = 0; k < 3; ++k) x[1 + k] -= mn * n[k];
-  }
-}
 
 }  // namespace
 
 void SteadySolver::newton_step(IterationReport& rep) {
   const Level& L = *level_;
   const int n = L.n_nodes();
-  for (auto* v : {&r_base_, &rhs_, &dw_newton_, &w_pert_, &r_pert_, &v_halo_}) v->resize(n);
+  for (auto* v : {&rhs_, &dw_newton_, &w_pert_, &r_pert_, &v_halo_}) v->resize(n);
   if (!ilu_) ilu_ = std::make_unique<BlockIlu>(L);
   jws_.resize(n);
   jws_.phi = ws_.phi;
@@ -55,10 +43,9 @@ void SteadySolver::newton_step(IterationReport& rep) {
 
   spectral_radius(L, w_, lambda_);
   compute_residual(L, w_, inf_, ropt_, jws_, r_);
-  remove_normal_part(L, sym_vertices_, r_);
+  remove_normal_momentum(L, sym_vertices_, r_, VectorKind::direction);
   rep.rho_l2 = residual_norm();
-  work_units_ += kResidualWork;
-  r_base_ = r_;
+  work_units_ += residual_work;
   const double drop = first_ > 0 ? rep.rho_l2 / first_ : 1.0;
   const double cfl = std::clamp(settings_.newton_cfl * newton_switch_drop_ / std::max(drop, 1e-300), settings_.cfl,
                                 settings_.newton_cfl_max);
@@ -83,19 +70,19 @@ void SteadySolver::newton_step(IterationReport& rep) {
     for (int i = 0; i < n; ++i)
       for (int k = 0; k < n_vars; ++k) w_pert_[i][k] = w_[i][k] + eps * v_halo_[i][k];
     compute_residual(L, w_pert_, inf_, ropt_, jws_, r_pert_);
-    remove_normal_part(L, sym_vertices_, r_pert_);
+    remove_normal_momentum(L, sym_vertices_, r_pert_, VectorKind::direction);
     for (int i = L.node_begin; i < L.node_end; ++i) {
       const double d = lambda_[i] / cfl;
-      for (int k = 0; k < n_vars; ++k) out[i][k] = ((r_pert_[i][k] - r_base_[i][k]) / eps + d * v[i][k]) / vol[i];
+      for (int k = 0; k < n_vars; ++k) out[i][k] = ((r_pert_[i][k] - r_[i][k]) / eps + d * v[i][k]) / vol[i];
     }
-    work_units_ += kResidualWork;
+    work_units_ += residual_work;
   };
   const NodeOperator apply_m = [&](std::span<const Conserved> v, std::span<Conserved> out) {
     // M^-1 of the scaled rows: z = M^-1 (V v).
     for (int i = L.node_begin; i < L.node_end; ++i)
       for (int k = 0; k < n_vars; ++k) r_pert_[i][k] = v[i][k] * vol[i];
     ilu_->solve(r_pert_, out);
-    remove_normal_part(L, sym_vertices_, out);
+    remove_normal_momentum(L, sym_vertices_, out, VectorKind::direction);
     work_units_ += kIluSolveWork;
   };
   const FgmresResult lin =

@@ -12,10 +12,6 @@ namespace cfd::solver {
 
 namespace {
 
-/// Cost of a residual evaluated on its own, in LU-SGS iterations (residual + sweeps) of the same
-/// level: 4.6 ms of 7.0 ms on the CI slab (cfd_solver_bench, second order).
-constexpr double kResidualWork = 0.65;
-
 /// Symmetry vertices among the level's owned nodes.
 std::vector<int> owned_symmetry_vertices(const Level& level) {
   std::vector<int> out;
@@ -26,18 +22,6 @@ std::vector<int> owned_symmetry_vertices(const Level& level) {
   return out;
 }
 
-/// The normal momentum removed (pressure kept), so a symmetry plane stays exactly one.
-void remove_normal_momentum(const Level& level, std::span<const int> sym_vertices, std::span<Conserved> state) {
-  const auto bv = level.boundary_vertices();
-  const auto barea = level.boundary_areas();
-  for (int v : sym_vertices) {
-    const mesh::Vec3 n = barea[v].normalized();
-    Conserved& w = state[bv[v].node];
-    const double mn = w[1] * n[0] + w[2] * n[1] + w[3] * n[2];
-    w[4] -= 0.5 * mn * mn / w[0];
-    for (int k = 0; k < 3; ++k) w[1 + k] -= mn * n[k];
-  }
-}
 
 /// First owned node with a non-physical state (-1: none), on this rank.
 int first_bad_node(const Level& level, std::span<const Conserved> state) {
@@ -114,7 +98,20 @@ void SteadySolver::smooth() {
   }
 }
 
-void SteadySolver::apply_symmetry() { remove_normal_momentum(*level_, sym_vertices_, w_); }
+void SteadySolver::remove_normal_momentum(const Level& level, std::span<const int> sym_vertices,
+                                          std::span<Conserved> v, VectorKind kind) {
+  const auto bv = level.boundary_vertices();
+  const auto barea = level.boundary_areas();
+  for (int s : sym_vertices) {
+    const mesh::Vec3 n = barea[s].normalized();
+    Conserved& x = v[bv[s].node];
+    const double mn = x[1] * n[0] + x[2] * n[1] + x[3] * n[2];
+    if (kind == VectorKind::state) x[4] -= 0.5 * mn * mn / x[0];
+    for (int k = 0; k < 3; ++k) x[1 + k] -= mn * n[k];
+  }
+}
+
+void SteadySolver::apply_symmetry() { remove_normal_momentum(*level_, sym_vertices_, w_, VectorKind::state); }
 
 void SteadySolver::check_state(int stage) const {
   const int bad = first_bad_node(*level_, w_);
@@ -192,7 +189,7 @@ void SteadySolver::multigrid_cycle(IterationReport& rep) {
   bool reported = false;
   for (int k = 0; k < settings_.multigrid_pre_smoothing; ++k, reported = true) fine_smoothing(reported ? nullptr : &rep);
   compute_residual(*level_, w_, inf_, ropt_, ws_, r_);
-  work_units_ += kResidualWork;
+  work_units_ += residual_work;
   if (!reported) rep.rho_l2 = residual_norm();
   Coarse& c = *coarse_[0];
   restrict_state(*level_, c.level, c.agglomeration, w_, c.w);
@@ -203,7 +200,7 @@ void SteadySolver::multigrid_cycle(IterationReport& rep) {
   first.flux = FluxScheme::roe;  // coarse levels: first-order Roe whatever the fine flux
   first.limiter = Limiter::none;
   compute_residual(c.level, c.w, inf_, first, c.ws, c.r);
-  work_units_ += kResidualWork * c.work;
+  work_units_ += residual_work * c.work;
   restrict_residual(*level_, c.agglomeration, r_, c.forcing);
   for (int i = c.level.node_begin; i < c.level.node_end; ++i)
     for (int k = 0; k < n_vars; ++k) c.forcing[i][k] -= c.r[i][k];
@@ -238,7 +235,7 @@ void SteadySolver::coarse_cycle(int l) {
     residual();
     lusgs_solve(c.level, c.w, c.r, c.ws.q, c.lambda, settings_.cfl, settings_.lusgs_omega, c.edge_lambda, c.diag, c.dw);
     add_owned(c.level, c.dw, c.w);
-    remove_normal_momentum(c.level, c.sym_vertices, c.w);
+    remove_normal_momentum(c.level, c.sym_vertices, c.w, VectorKind::state);
     check();
     c.level.exchange(c.w);
     work_units_ += c.work;
@@ -250,20 +247,20 @@ void SteadySolver::coarse_cycle(int l) {
   }
   for (int k = 0; k < pre; ++k) smooth();
   residual();
-  work_units_ += kResidualWork * c.work;
+  work_units_ += residual_work * c.work;
   Coarse& d = *coarse_[l];
   restrict_state(c.level, d.level, d.agglomeration, c.w, d.w);
   d.level.exchange(d.w);
   d.w_start = d.w;
   compute_residual(d.level, d.w, inf_, first, d.ws, d.r);
-  work_units_ += kResidualWork * d.work;
+  work_units_ += residual_work * d.work;
   restrict_residual(c.level, d.agglomeration, c.r, d.forcing);
   for (int i = d.level.node_begin; i < d.level.node_end; ++i)
     for (int k = 0; k < n_vars; ++k) d.forcing[i][k] -= d.r[i][k];
   const int visits = settings_.multigrid_cycle == MultigridCycle::w ? 2 : 1;
   for (int v = 0; v < visits; ++v) coarse_cycle(l + 1);
   prolong_correction(c.level, d.agglomeration, d.w, d.w_start, c.w, prolongation_smoothing(), c.dw, c.forcing_tmp);
-  remove_normal_momentum(c.level, c.sym_vertices, c.w);
+  remove_normal_momentum(c.level, c.sym_vertices, c.w, VectorKind::state);
   check();
   c.level.exchange(c.w);
   for (int k = 0; k < post; ++k) smooth();

@@ -146,6 +146,17 @@ class SteadySolver {
   double residual_norm() const;
   void multigrid_cycle(IterationReport& rep);
   void newton_step(IterationReport& rep);  ///< newton_step.cpp
+
+  /// Cost of a residual evaluated on its own, in LU-SGS iterations (residual + sweeps) of the same
+  /// level: 4.6 ms of 7.0 ms on the CI slab (cfd_solver_bench, second order).
+  static constexpr double residual_work = 0.65;
+  /// A state, or a direction in state space (a residual, a Krylov vector of the Newton finish).
+  enum class VectorKind : std::uint8_t { state, direction };
+  /// The normal momentum at the symmetry vertices removed, so a symmetry plane stays exactly one: a
+  /// state keeps its pressure (its energy loses that momentum's kinetic energy); a direction just
+  /// loses its linear normal-momentum part (the energy change is of second order).
+  static void remove_normal_momentum(const Level& level, std::span<const int> sym_vertices, std::span<Conserved> v,
+                                     VectorKind kind);
   void coarse_cycle(int l);  ///< FAS on coarse level l with its state and forcing set
   ProlongationSmoothing prolongation_smoothing() const;
 
@@ -177,7 +188,7 @@ class SteadySolver {
   Workspace jws_;
   FgmresWorkspace krylov_;
   std::unique_ptr<BlockIlu> ilu_;
-  std::vector<Conserved> r_base_, rhs_, dw_newton_, w_pert_, r_pert_, v_halo_;
+  std::vector<Conserved> rhs_, dw_newton_, w_pert_, r_pert_, v_halo_;
   int iteration_ = 0;
   double first_ = 0, last_drop_ = 1;
   double work_units_ = 0;

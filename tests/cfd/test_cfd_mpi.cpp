@@ -19,6 +19,7 @@
 #include <sstream>
 #include <string>
 #include <sys/wait.h>
+#include <utility>
 
 #include "cfd/parallel/ranks.hpp"
 #include "cfd/solver/checkpoint.hpp"
@@ -117,6 +118,19 @@ void check_same_history(const Run& a, const Run& b) {
   CHECK(worst < 1e-12);  // only the order of the global sum of squares differs (history has 10 digits)
 }
 
+/// The test slab with args on one rank and on two, in base/serial and base/ranks2 (both must end with exit 0).
+std::pair<Run, Run> one_and_two_ranks(const std::string& name, const std::string& args) {
+  const fs::path f = write_case(name + ".toml", kSlab);
+  const fs::path base = fs::temp_directory_path() / name;
+  fs::remove_all(base);
+  fs::create_directories(base);
+  Run one = run_on(0, f, base / "serial", args);
+  Run two = run_on(2, f, base / "ranks2", args);
+  REQUIRE(one.code == 0);
+  REQUIRE(two.code == 0);
+  return {std::move(one), std::move(two)};
+}
+
 }  // namespace
 
 TEST_CASE("cfd-mpi: explicit iterations on 1 2 and 3 ranks agree to round-off and restart across rank counts" *
@@ -191,18 +205,11 @@ TEST_CASE("cfd-mpi: lu-sgs on 2 ranks reaches the one-rank forces to the converg
     MESSAGE("built without MPI: skipped");
     return;
   }
-  const fs::path f = write_case("aerobif-test-mpi-lusgs.toml", kSlab);
-  const fs::path base = fs::temp_directory_path() / "aerobif-test-mpi-lusgs";
-  fs::remove_all(base);
-  fs::create_directories(base);
   const std::string args =
       "--set cfd.solver.scheme=\\\"lusgs\\\" --set cfd.solver.cfl=20 --set cfd.solver.lusgs_omega=1.1 "
       "--set cfd.flow.mach=0.5 --set cfd.solver.order=1 --set cfd.solver.residual_drop=1e-7 "
       "--set cfd.solver.max_iterations=6000";
-  const Run one = run_on(0, f, base / "serial", args);
-  const Run two = run_on(2, f, base / "ranks2", args);
-  REQUIRE(one.code == 0);
-  REQUIRE(two.code == 0);
+  const auto [one, two] = one_and_two_ranks("aerobif-test-mpi-lusgs", args);
   // Both runs stop at a drop of 1e-7, reached along different paths (1 rank 2476 iterations,
   // 2 ranks 3177 measured), so they agree only as far as the iterates have converged: CL still
   // moves by 3.6e-4 between the drops 1e-6 and 1e-7 here (measured), and the measured gap is
@@ -222,18 +229,11 @@ TEST_CASE("cfd-mpi: the newton finish on 2 ranks converges to the one-rank solut
   // First order: no limiter, so one discrete solution whatever the path. Each rank's ILU(0) covers
   // its own layers (block Jacobi at the cut), so the Newton steps differ, but both runs go to a drop
   // of 1e-11 and must then agree far below the LU-SGS test above: to 1e-8 in CL and CD.
-  const fs::path f = write_case("aerobif-test-mpi-newton.toml", kSlab);
-  const fs::path base = fs::temp_directory_path() / "aerobif-test-mpi-newton";
-  fs::remove_all(base);
-  fs::create_directories(base);
   const std::string args =
       "--set cfd.solver.scheme=\\\"lusgs\\\" --set cfd.solver.cfl=20 --set cfd.solver.lusgs_omega=1.1 "
       "--set cfd.flow.mach=0.5 --set cfd.solver.order=1 --set cfd.solver.residual_drop=1e-11 "
       "--set cfd.solver.newton_finish_drop=1e-3 --set cfd.solver.max_iterations=3000";
-  const Run one = run_on(0, f, base / "serial", args);
-  const Run two = run_on(2, f, base / "ranks2", args);
-  REQUIRE(one.code == 0);
-  REQUIRE(two.code == 0);
+  const auto [one, two] = one_and_two_ranks("aerobif-test-mpi-newton", args);
   MESSAGE(fmt::format("Newton to 1e-11: {} iterations on 1 rank, {} on 2; CL {:.12f} vs {:.12f}",
                       one.forces["iterations"].get<int>(), two.forces["iterations"].get<int>(),
                       one.forces["CL"].get<double>(), two.forces["CL"].get<double>()));
