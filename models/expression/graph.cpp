@@ -24,7 +24,8 @@ int arity(Op op) {
     case Op::Pow:
     case Op::Atan2:
     case Op::Min:
-    case Op::Max: return 2;
+    case Op::Max:
+    case Op::PowLog: return 2;
     default: return 1;  // unary functions, Neg, Sign, Step, PowInt (exponent is not a node)
   }
 }
@@ -115,9 +116,24 @@ NodeId ExprGraph::binary(Op op, NodeId a, NodeId b) {
       if (is_constant(b, 1.0)) return a;
       if (is_constant(a, 1.0)) return constant(1.0);
       break;
+    case Op::PowLog:
+      // c^x·log c with log c folded: the node c^x is the function's own (shared with f).
+      if (na.op == Op::Const && na.value > 0.0) return mul(binary(Op::Pow, a, b), constant(std::log(na.value)));
+      break;
     default: break;
   }
   return intern(Node{.op = op, .a = a, .b = b});
+}
+
+NodeId ExprGraph::pow_derivative(NodeId a, NodeId b, NodeId da, NodeId db) {
+  // Each term only where its factor a' or b' is not symbolically 0 (see graph.hpp): the log
+  // term of the textbook form is NaN at a = 0, the a'/a term too.
+  NodeId d = constant(0.0);
+  if (!is_constant(da, 0.0)) {  // b·a^(b-1)·a'; b - 1 folds for a constant b
+    d = mul(mul(b, binary(Op::Pow, a, sub(b, constant(1.0)))), da);
+  }
+  if (!is_constant(db, 0.0)) d = add(d, mul(binary(Op::PowLog, a, b), db));  // a^b·log(a)·b'
+  return d;
 }
 
 NodeId ExprGraph::derivative(NodeId id, int var) {
@@ -147,14 +163,15 @@ NodeId ExprGraph::derivative(NodeId id, int var) {
         case Op::Sub: d = sub(da, db); break;
         case Op::Mul: d = add(mul(da, b), mul(a, db)); break;
         case Op::Div: d = div(sub(da, mul(id, db)), b); break;  // (a' - (a/b) b') / b
-        case Op::Pow:
-          if (node(b).op == Op::Const) {  // c a^(c-1) a'
-            const double c = node(b).value;
-            d = mul(mul(constant(c), binary(Op::Pow, a, constant(c - 1.0))), da);
-          } else {  // a^b (b' log a + b a'/a)
-            d = mul(id, add(mul(db, unary(Op::Log, a)), div(mul(b, da), a)));
-          }
+        case Op::Pow: d = pow_derivative(a, b, da, db); break;
+        case Op::PowLog: {
+          // (a^b log a)' = b'·a^b·log²a + a'·(b·a^(b-1)·log a + a^(b-1)); the log² term is
+          // written powlog·log, NaN at a = 0 (its limit there is 0 for b > 0: documented).
+          const NodeId bm1 = sub(b, one);
+          const NodeId by_a = add(mul(b, binary(Op::PowLog, a, bm1)), binary(Op::Pow, a, bm1));
+          d = add(mul(mul(id, unary(Op::Log, a)), db), mul(by_a, da));
           break;
+        }
         case Op::Exp: d = mul(id, da); break;
         case Op::Log: d = div(da, a); break;
         case Op::Sqrt: d = div(da, mul(constant(2.0), id)); break;
@@ -212,6 +229,7 @@ const char* op_name(Op op) {
     case Op::Mul: return "*";
     case Op::Div: return "/";
     case Op::Pow: return "^";
+    case Op::PowLog: return "powlog";
     default: return "?";
   }
 }

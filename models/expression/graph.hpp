@@ -8,7 +8,16 @@
 // Simplification rules (applied when a node is built; enough to keep derivatives small):
 //   constant folding of every operation; x+0, 0+x, x-0, x*1, 1*x, x/1, x^1 -> x;
 //   x*0, 0*x, 0/x, x-x -> 0; x^0, 1^x -> 1; 0-x, -1*x -> -x; -(-x) -> x; x+(-y) -> x-y;
-//   x-(-y) -> x+y; (-x)+y -> y-x; children of + and * are put in id order (so y*x == x*y).
+//   x-(-y) -> x+y; (-x)+y -> y-x; children of + and * are put in id order (so y*x == x*y);
+//   powlog(c, x) -> c^x * log(c) for a constant c > 0 (so 2^x differentiates to (2^x)*0.693...).
+//
+// Derivative of a^b: b·a^(b-1)·a' when b does not depend on the variable (b' = 0 symbolically:
+// a constant, a parameter, an expression of other variables), a^b·log(a)·b' when a does not,
+// and the sum of both otherwise. The textbook one-liner a^b·(b'·log a + b·a'/a) would be NaN at
+// a = 0 (log 0 = -inf, a'/a = a'/0) even where the derivative is finite: x^q with a parameter q
+// at x = 0 (Hill functions x^n/(K^n + x^n)). a^b·log(a) is the internal op PowLog, which takes
+// its limit 0 at a = 0 (b > 0): with both varying, the derivative at a = 0 is then finite for
+// b >= 1 (where it exists), and 0^x differentiates to 0.
 // The rules x*0 -> 0 and x-x -> 0 assume finite x (as every computer algebra code generator
 // does): an infinite or NaN x would give NaN instead.
 #pragma once
@@ -20,14 +29,16 @@
 
 namespace models {
 
-/// Operations of the DAG. `PowInt`, `Sign` and `Step` are internal: the parser never produces
-/// them (Sign and Step appear in derivatives of abs/min/max; PowInt only on tapes).
+/// Operations of the DAG. `PowLog`, `PowInt`, `Sign` and `Step` are internal: the parser never
+/// produces them (Sign and Step appear in derivatives of abs/min/max, PowLog in derivatives of
+/// a^b with an exponent that varies; PowInt only on tapes).
 enum class Op : std::uint8_t {
   Const, Var,                                   // leaves
   Neg, Exp, Log, Sqrt, Sin, Cos, Tan, Asin, Acos, Atan, Sinh, Cosh, Tanh, Abs,
   Sign,                                         // sign(u) in {-1, 0, 1}
   Step,                                         // step(u) = 1 if u >= 0 else 0
   Add, Sub, Mul, Div, Pow, Atan2, Min, Max,     // binary
+  PowLog,                                       // a^b·log(a), with its limit 0 at a = 0 for b > 0
   PowInt,                                       // tape only: u^n, integer n kept in the instruction
 };
 
@@ -81,6 +92,8 @@ class ExprGraph {
 
  private:
   NodeId intern(const Node& n);
+  /// ∂(a^b) from the children and their derivatives da, db (the rule is in the file comment).
+  NodeId pow_derivative(NodeId a, NodeId b, NodeId da, NodeId db);
 
   struct KeyHash {
     std::size_t operator()(const Node& n) const noexcept;
