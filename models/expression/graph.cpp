@@ -25,7 +25,8 @@ int arity(Op op) {
     case Op::Atan2:
     case Op::Min:
     case Op::Max:
-    case Op::PowLog: return 2;
+    case Op::PowLog:
+    case Op::PowDeriv: return 2;
     default: return 1;  // unary functions, Neg, Sign, Step, PowInt (exponent is not a node)
   }
 }
@@ -120,6 +121,12 @@ NodeId ExprGraph::binary(Op op, NodeId a, NodeId b) {
       // c^x·log c with log c folded: the node c^x is the function's own (shared with f).
       if (na.op == Op::Const && na.value > 0.0) return mul(binary(Op::Pow, a, b), constant(std::log(na.value)));
       break;
+    case Op::PowDeriv:  // c·a^(c-1) for a constant c (0 for c = 0)
+      if (nb.op == Op::Const) {
+        const double c = nb.value;
+        return c == 0.0 ? constant(0.0) : mul(constant(c), binary(Op::Pow, a, constant(c - 1.0)));
+      }
+      break;
     default: break;
   }
   return intern(Node{.op = op, .a = a, .b = b});
@@ -129,9 +136,7 @@ NodeId ExprGraph::pow_derivative(NodeId a, NodeId b, NodeId da, NodeId db) {
   // Each term only where its factor a' or b' is not symbolically 0 (see graph.hpp): the log
   // term of the textbook form is NaN at a = 0, the a'/a term too.
   NodeId d = constant(0.0);
-  if (!is_constant(da, 0.0)) {  // b·a^(b-1)·a'; b - 1 folds for a constant b
-    d = mul(mul(b, binary(Op::Pow, a, sub(b, constant(1.0)))), da);
-  }
+  if (!is_constant(da, 0.0)) d = mul(binary(Op::PowDeriv, a, b), da);  // b·a^(b-1)·a'
   if (!is_constant(db, 0.0)) d = add(d, mul(binary(Op::PowLog, a, b), db));  // a^b·log(a)·b'
   return d;
 }
@@ -170,6 +175,12 @@ NodeId ExprGraph::derivative(NodeId id, int var) {
           const NodeId bm1 = sub(b, one);
           const NodeId by_a = add(mul(b, binary(Op::PowLog, a, bm1)), binary(Op::Pow, a, bm1));
           d = add(mul(mul(id, unary(Op::Log, a)), db), mul(by_a, da));
+          break;
+        }
+        case Op::PowDeriv:  // (b·a^(b-1))' = b'·a^(b-1) + b·(a^(b-1))'
+        {
+          const NodeId bm1 = sub(b, one);
+          d = add(mul(db, binary(Op::Pow, a, bm1)), mul(b, pow_derivative(a, bm1, da, db)));
           break;
         }
         case Op::Exp: d = mul(id, da); break;
@@ -230,6 +241,7 @@ const char* op_name(Op op) {
     case Op::Div: return "/";
     case Op::Pow: return "^";
     case Op::PowLog: return "powlog";
+    case Op::PowDeriv: return "powderiv";
     default: return "?";
   }
 }

@@ -17,7 +17,10 @@
 // a = 0 (log 0 = -inf, a'/a = a'/0) even where the derivative is finite: x^q with a parameter q
 // at x = 0 (Hill functions x^n/(K^n + x^n)). a^b·log(a) is the internal op PowLog, which takes
 // its limit 0 at a = 0 (b > 0): with both varying, the derivative at a = 0 is then finite for
-// b >= 1 (where it exists), and 0^x differentiates to 0.
+// b >= 1 (where it exists), and 0^x differentiates to 0. For a non-constant b, b·a^(b-1) is the
+// internal op PowDeriv, 0 at b = 0 (x^0 ≡ 1) where 0·0^(-1) would be NaN; for a constant b it
+// is folded to c·a^(c-1). Second symbolic derivatives of these ops are exact away from a = 0
+// (the expression model's 2nd and 3rd derivative forms use Taylor arithmetic instead).
 // The rules x*0 -> 0 and x-x -> 0 assume finite x (as every computer algebra code generator
 // does): an infinite or NaN x would give NaN instead.
 #pragma once
@@ -29,9 +32,9 @@
 
 namespace models {
 
-/// Operations of the DAG. `PowLog`, `PowInt`, `Sign` and `Step` are internal: the parser never
-/// produces them (Sign and Step appear in derivatives of abs/min/max, PowLog in derivatives of
-/// a^b with an exponent that varies; PowInt only on tapes).
+/// Operations of the DAG. `PowLog`, `PowDeriv`, `PowInt`, `Sign` and `Step` are internal: the
+/// parser never produces them (Sign and Step appear in derivatives of abs/min/max, PowLog and
+/// PowDeriv in derivatives of a^b with a non-constant exponent; PowInt only on tapes).
 enum class Op : std::uint8_t {
   Const, Var,                                   // leaves
   Neg, Exp, Log, Sqrt, Sin, Cos, Tan, Asin, Acos, Atan, Sinh, Cosh, Tanh, Abs,
@@ -39,6 +42,7 @@ enum class Op : std::uint8_t {
   Step,                                         // step(u) = 1 if u >= 0 else 0
   Add, Sub, Mul, Div, Pow, Atan2, Min, Max,     // binary
   PowLog,                                       // a^b·log(a), with its limit 0 at a = 0 for b > 0
+  PowDeriv,                                     // b·a^(b-1), = 0 for b = 0 (a^0 ≡ 1) also at a = 0
   PowInt,                                       // tape only: u^n, integer n kept in the instruction
 };
 

@@ -143,6 +143,13 @@ inline T apply_binary(Op op, const T& a, const T& b) {
       }
       return r;
     }
+    // b·a^(b-1), 0 at b = 0: the derivative of a^0 ≡ 1 (0·0^(-1) would be NaN at a = 0).
+    case Op::PowDeriv: {
+      if constexpr (std::is_same_v<T, double>) {
+        if (b == 0.0) return 0.0;
+      }
+      return b * power(a, b - T(1.0));
+    }
     case Op::Atan2: return atan2(a, b);
     // Same tie rule as std::min/std::max and Taylor's min/max: on a tie, the first argument.
     case Op::Min: return value_of(b) < value_of(a) ? b : a;

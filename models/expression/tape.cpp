@@ -110,6 +110,7 @@ void Tape::run(T* s) const {
       case Op::PowInt: s[in.dst] = expr_detail::ipow(s[in.a], in.b); break;
       case Op::Pow:
       case Op::PowLog:
+      case Op::PowDeriv:
       case Op::Atan2:
       case Op::Min:
       case Op::Max: s[in.dst] = apply_binary(in.op, s[in.a], s[in.b]); break;

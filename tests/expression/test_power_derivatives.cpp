@@ -18,6 +18,7 @@
 #include <string>
 
 #include "models/expression/graph.hpp"
+#include "models/expression/tape.hpp"
 #include "tests/expression/helpers.hpp"
 
 using expr_test::close;
@@ -71,8 +72,9 @@ double derivative_at_zero(double q, int k) {
 TEST_CASE("x to a parameter power has the closed form derivatives at x equal to zero" *
           doctest::test_suite("expression")) {
   // q = 2, 3: polynomial, every form finite; q = 1.5, 2.5: J finite (0), a higher form infinite;
-  // q = 0.5: J itself infinite, and the model must say so (+inf, not NaN from 0·log 0).
-  for (const double q : {1.0, 2.0, 3.0, 1.5, 2.5, 0.5}) {
+  // q = 0.5: J itself infinite, and the model must say so (+inf, not NaN from 0·log 0);
+  // q = 0: x^0 ≡ 1, every derivative 0 (not 0·0^(-1) = NaN).
+  for (const double q : {0.0, 1.0, 2.0, 3.0, 1.5, 2.5, 0.5}) {
     CAPTURE(q);
     const Forms f = forms_at(power_model(q), 0.0);
     CHECK(matches(f.jacobian, derivative_at_zero(q, 1)));
@@ -114,7 +116,9 @@ TEST_CASE("the state derivative of a power whose exponent is free of the state h
     CAPTURE(d);
     CHECK(d.find("log") == std::string::npos);
   }
-  CHECK(g.to_string(g.derivative(g.binary(models::Op::Pow, x, q), 0), names) == "(q * (x ^ (q - 1)))");
+  // q·x^(q-1) as the internal op powderiv (0 at q = 0), and the old form for a number.
+  CHECK(g.to_string(g.derivative(g.binary(models::Op::Pow, x, q), 0), names) == "powderiv(x, q)");
+  CHECK(g.to_string(g.derivative(g.binary(models::Op::Pow, x, g.constant(3.0)), 0), names) == "(3 * (x ^ 2))");
   // a^x with a constant a: the log of the constant is folded to a number.
   const std::string two_x = g.to_string(g.derivative(g.binary(models::Op::Pow, g.constant(2.0), x), 0), names);
   CHECK(two_x == "((2 ^ x) * 0.6931471805599453)");
@@ -217,5 +221,45 @@ TEST_CASE("a Hill model at the origin has the closed form Jacobian and derivativ
     }
     CHECK(B[1] == 0.0);
     CHECK(C[1] == 0.0);
+  }
+}
+
+TEST_CASE("second symbolic derivatives of powers match finite differences of the first" *
+          doctest::test_suite("expression")) {
+  // The rules of the internal ops powlog and powderiv (graph.cpp), reached by differentiating
+  // a derivative: all second partials of x^(q*y) + y^x + x^q in (x, y, q), at random points
+  // with positive bases, against central differences of the (exact) first partials.
+  models::ExprGraph g;
+  const models::NodeId x = g.variable(0), y = g.variable(1), q = g.variable(2);
+  const models::NodeId f = g.add(g.add(g.binary(models::Op::Pow, x, g.mul(q, y)), g.binary(models::Op::Pow, y, x)),
+                                 g.binary(models::Op::Pow, x, q));
+  std::vector<models::NodeId> first, second;
+  for (int i = 0; i < 3; ++i) first.push_back(g.derivative(f, i));
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) second.push_back(g.derivative(first[static_cast<std::size_t>(i)], j));
+  const models::Tape t1(g, first, 3), t2(g, second, 3);
+  std::vector<double> s1, s2;
+  t1.prepare(s1);
+  t2.prepare(s2);
+  auto grad = [&](const Eigen::Vector3d& v, int i) {
+    std::copy(v.data(), v.data() + 3, s1.begin());
+    t1.run(s1.data());
+    return s1[static_cast<std::size_t>(t1.output_slot(i))];
+  };
+  std::mt19937 rng(19);
+  for (int k = 0; k < 20; ++k) {
+    const Eigen::Vector3d v = expr_test::random_vector(rng, 3, 0.3, 2.0);
+    std::copy(v.data(), v.data() + 3, s2.begin());
+    t2.run(s2.data());
+    for (int i = 0; i < 3; ++i) {
+      for (int j = 0; j < 3; ++j) {
+        const double h = expr_test::fd_step(v[j]);
+        Eigen::Vector3d vp = v, vm = v;
+        vp[j] += h;
+        vm[j] -= h;
+        const double fd = (grad(vp, i) - grad(vm, i)) / (vp[j] - vm[j]);
+        CHECK(close(s2[static_cast<std::size_t>(t2.output_slot(3 * i + j))], fd, kFdTol, 1.0));
+      }
+    }
   }
 }
