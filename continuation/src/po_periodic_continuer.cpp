@@ -120,6 +120,9 @@ PeriodicContinuer::PeriodicContinuer(const PeriodicProblem& prob, const Periodic
   branch_.free_param = prob.free();
   cur_.orbit = std::move(start.orbit);
   cur_.tangent = std::move(start.tangent);
+  cycle_side_ = start.cycle_side;
+  hopf_p_ = cur_.orbit.p;
+  hopf_p_uncertainty_ = start.p_uncertainty;
   reference_ = std::move(start.reference);
   period_limit_ = s_.period_limit_factor * cur_.orbit.T;
   signatures_.push_back(signature(cur_.orbit));
@@ -140,7 +143,8 @@ PeriodicPoint PeriodicContinuer::make_point(const Candidate& c) const {
   pt.orbit = c.orbit;
   pt.floquet = c.floquet;
   pt.n_unstable = c.floquet.ok ? count_unstable_multipliers(c.floquet, s_.floquet_tolerance) : 0;
-  pt.stable = c.floquet.ok && pt.n_unstable == 0;
+  pt.stability_known = trusted(c.floquet);
+  pt.stable = pt.stability_known && pt.n_unstable == 0;
   pt.newton_iterations = c.iterations;
   pt.arclength = arclength_;
   return pt;
@@ -217,13 +221,102 @@ int PeriodicContinuer::earlier_segment_through(const Vec& sig) const {
   return -1;
 }
 
-void PeriodicContinuer::stop(const std::string& reason, bool complete) {
+bool PeriodicContinuer::trusted(const FloquetResult& f) const {
+  return f.ok && f.trivial_error <= s_.multiplier_error_limit;
+}
+
+bool PeriodicContinuer::first_step_on_predicted_side(const Candidate& c) const {
+  if (cycle_side_ == 0) return true;
+  // Before the first fold the branch moves away from p_H towards the predicted side (dp/ds has
+  // that sign) and stays on it; past it dp/ds has turned, and further on p crosses back over p_H.
+  if (c.tangent.p * cycle_side_ < 0) return false;
+  return (c.orbit.p - hopf_p_) * cycle_side_ >= -hopf_p_uncertainty_;
+}
+
+bool PeriodicContinuer::opposite_crossings(const FloquetResult& before, const FloquetResult& f0,
+                                           double ratio) const {
+  // The multipliers at the two ends of a step cannot tell a swap of two real multipliers (one
+  // leaving, one entering) from two that stayed put, so each multiplier of the step's start is
+  // followed from the point before (its nearest partner in log μ, where multipliers of very
+  // different size are far apart) and extrapolated along the secant over the step.
+  const double edge = std::log1p(s_.floquet_tolerance);
+  bool leaves = false, enters = false;
+  for (int j = 0; j < f0.multipliers.size(); ++j) {
+    if (j == f0.trivial || f0.multipliers[j] == Complex(0.0)) continue;
+    const Complex l0 = std::log(f0.multipliers[j]);
+    double best = std::numeric_limits<double>::infinity(), rm = 0.0;
+    for (int k = 0; k < before.multipliers.size(); ++k) {
+      if (k == before.trivial || before.multipliers[k] == Complex(0.0)) continue;
+      const Complex lk = std::log(before.multipliers[k]);
+      if (std::abs(lk - l0) < best) best = std::abs(lk - l0), rm = lk.real();
+    }
+    if (!std::isfinite(best)) continue;
+    const double r0 = l0.real(), r1 = r0 + ratio * (r0 - rm);
+    leaves = leaves || (r0 <= edge && r1 > edge);
+    enters = enters || (r0 > edge && r1 <= edge);
+  }
+  return leaves && enters;
+}
+
+std::optional<double> PeriodicContinuer::homoclinic_limit() const {
+  // Over this many steps T must grow and p converge monotonically: a single shortened step near a
+  // fold also shows a small Δp, a sustained geometric convergence while T grows does not.
+  constexpr std::size_t kWindow = 4;
+  const auto& P = branch_.points;
+  const std::size_t m = P.size();
+  if (m < kWindow + 2) return std::nullopt;
+  double t_min = std::numeric_limits<double>::infinity();
+  double p_lo = t_min, p_hi = -t_min;
+  for (const PeriodicPoint& pt : P) {
+    t_min = std::min(t_min, pt.orbit.T);
+    p_lo = std::min(p_lo, pt.orbit.p);
+    p_hi = std::max(p_hi, pt.orbit.p);
+  }
+  if (!(P.back().orbit.T >= s_.homoclinic_period_factor * t_min)) return std::nullopt;
+  // A change of p at round-off level has no sign.
+  const double roundoff = 16 * std::numeric_limits<double>::epsilon() * std::max(std::abs(p_lo), std::abs(p_hi));
+  auto dp = [&](std::size_t k) { return P[k].orbit.p - P[k - 1].orbit.p; };
+  const double dir = dp(m - 1) != 0.0 ? dp(m - 1) : dp(m - 2);
+  for (std::size_t k = m - kWindow; k < m; ++k) {
+    if (!(P[k].orbit.T > P[k - 1].orbit.T)) return std::nullopt;
+    if (std::abs(dp(k)) > std::abs(dp(k - 1))) return std::nullopt;
+    if (std::abs(dp(k)) > roundoff && dp(k) * dir < 0) return std::nullopt;
+  }
+  const double last = std::abs(dp(m - 1)), prev = std::abs(dp(m - 2));
+  const double q = prev > 0 ? last / prev : 0.0;
+  const double remaining = q < 1.0 ? last * q / (1.0 - q) : std::numeric_limits<double>::infinity();
+  if (!(remaining <= s_.homoclinic_p_resolution * (p_hi - p_lo))) return std::nullopt;
+  return P.back().orbit.p + std::copysign(remaining, dir);
+}
+
+void PeriodicContinuer::note_untrusted(const Candidate& c) {
+  if (trusted(c.floquet)) return;
+  const double p = c.orbit.p;
+  untrusted_lo_ = untrusted_ == 0 ? p : std::min(untrusted_lo_, p);
+  untrusted_hi_ = untrusted_ == 0 ? p : std::max(untrusted_hi_, p);
+  if (c.floquet.ok) untrusted_error_ = std::max(untrusted_error_, c.floquet.trivial_error);
+  ++untrusted_;
+}
+
+void PeriodicContinuer::finish(const std::string& reason, bool complete) {
   if (finished_) return;
-  add_end(reason);
-  branch_.complete = complete;
-  branch_.stop_reason = reason;
+  if (!reason.empty()) {
+    add_end(reason);
+    branch_.complete = complete;
+    branch_.stop_reason = reason;
+  }
+  if (untrusted_ > 0)
+    branch_.warnings.push_back(fmt::format(
+        "the Floquet multipliers are inaccurate at {} point{} in p in [{:.10g}, {:.10g}] (the trivial multiplier is "
+        "off by up to {:.3g}, above multiplier_error_limit = {:g}): their stability is unknown (null), and "
+        "period doublings, tori and branch points of cycles are not detected there ({} change{} of the unstable "
+        "count not located); folds of cycles (dp/ds = 0) still are",
+        untrusted_, untrusted_ == 1 ? "" : "s", untrusted_lo_, untrusted_hi_, untrusted_error_,
+        s_.multiplier_error_limit, skipped_crossings_, skipped_crossings_ == 1 ? "" : "s"));
   finished_ = true;
 }
+
+void PeriodicContinuer::stop(const std::string& reason, bool complete) { finish(reason, complete); }
 
 void PeriodicContinuer::handle_events(const Candidate& c0, const Candidate& c1, const Orbit& ref,
                                       bool& leaves) {
@@ -238,38 +331,61 @@ void PeriodicContinuer::handle_events(const Candidate& c0, const Candidate& c1, 
   std::vector<Found> found;
   const double tol = s_.locate_tolerance *
                      std::max(1.0, c1.orbit.U.lpNorm<Eigen::Infinity>() + std::abs(c1.orbit.T) + std::abs(c1.orbit.p));
-  auto locate = [&](auto&& tau, double f0, double f1) {
-    std::optional<Candidate> last;
-    std::map<double, Candidate> cache;
+  // Locates a zero of tau over the step and checks it is one: |tau| at the located point within
+  // located_residual_fraction of its size at the step's ends, or within `accuracy` (what tau can
+  // be computed to). A sign change without a zero (a jump) is a warning, not a special point.
+  auto locate = [&](auto&& tau, double f0, double f1, double accuracy, PointType type) {
+    std::map<double, std::pair<Candidate, double>> cache;
     auto f = [&](double s) -> std::optional<double> {
       auto c = point_on_step(c0.orbit, c0.tangent, ref, s);
       if (!c) return std::nullopt;
       const double v = tau(*c);
-      cache[s] = *c;
+      cache[s] = {*c, v};
       return v;
     };
     const IllinoisResult r = illinois(f, c1.s, f0, f1, tol, s_.max_locate_iterations);
-    Candidate at = r.s == 0.0 ? c0 : r.s == c1.s ? c1 : cache.count(r.s) ? cache[r.s] : c1;
-    auto p_of = [&](double s) { return s == 0.0 ? c0.orbit.p : cache.count(s) ? cache[s].orbit.p : c1.orbit.p; };
+    const bool inner = r.s != 0.0 && r.s != c1.s && cache.count(r.s);
+    Candidate at = r.s == 0.0 ? c0 : inner ? cache[r.s].first : c1;
+    const double residual = r.s == 0.0 ? f0 : inner ? cache[r.s].second : f1;
+    auto p_of = [&](double s) { return s == 0.0 ? c0.orbit.p : cache.count(s) ? cache[s].first.orbit.p : c1.orbit.p; };
     Interval br{std::min(p_of(r.lo), p_of(r.hi)), std::max(p_of(r.lo), p_of(r.hi))};
-    return std::make_tuple(at, br, r.converged);
+    const double size = std::max(std::abs(f0), std::abs(f1));
+    const bool zero = std::abs(residual) <= std::max(s_.located_residual_fraction * size, accuracy);
+    if (!zero)
+      branch_.warnings.push_back(fmt::format(
+          "the {} test function changes sign between p = {:.10g} and {:.10g} without a zero there (|test| = {:.3g} at "
+          "the located point, {:.3g} at the step's ends): a jump, not reported as {}",
+          to_string(type), br.lo, br.hi, std::abs(residual), size, to_string(type)));
+    return std::make_tuple(at, br, r.converged, zero);
   };
 
   bool lpc = false;
   if ((c0.tangent.p > 0) != (c1.tangent.p > 0)) {
-    auto [at, br, ok] = locate([](const Candidate& c) { return c.tangent.p; }, c0.tangent.p, c1.tangent.p);
+    auto [at, br, ok, zero] =
+        locate([](const Candidate& c) { return c.tangent.p; }, c0.tangent.p, c1.tangent.p, 0.0, PointType::LPC);
     const int k = nearest(at.floquet, 1.0);
-    found.push_back({PointType::LPC, at, br, ok, k >= 0 ? at.floquet.multipliers[k] : Complex(1.0), ""});
+    if (zero) found.push_back({PointType::LPC, at, br, ok, k >= 0 ? at.floquet.multipliers[k] : Complex(1.0), ""});
     lpc = true;
   }
   const double ftol = s_.floquet_tolerance;
   // Multipliers are trusted only where the trivial one is accurate: near a homoclinic orbit
-  // they span 1e±30 and a count change there is round-off, not a bifurcation.
-  constexpr double kTrustTrivial = 1e-3;
-  if (c0.floquet.ok && c1.floquet.ok && c0.floquet.trivial_error < kTrustTrivial &&
-      c1.floquet.trivial_error < kTrustTrivial) {
+  // they span 1e±30 and a count change there is round-off, not a bifurcation (counted, and said
+  // in the branch's warnings).
+  const bool may_shorten = c1.s > 4.0 * s_.ds_min;
+  if (c0.floquet.ok && c1.floquet.ok && !(trusted(c0.floquet) && trusted(c1.floquet))) {
+    if (count_unstable_multipliers(c0.floquet, ftol) != count_unstable_multipliers(c1.floquet, ftol))
+      ++skipped_crossings_;
+  } else if (c0.floquet.ok && c1.floquet.ok) {
     const int n0 = count_unstable_multipliers(c0.floquet, ftol), n1 = count_unstable_multipliers(c1.floquet, ftol);
-    if (n0 != n1 && std::abs(n1 - n0) <= 2) {
+    // More than one crossing in the step (the count changes by more than a pair, or multipliers
+    // cross both ways and the count hides it): a shorter step separates them.
+    const bool hidden = n0 == n1 && previous_floquet_.ok && previous_step_ > 0 &&
+                        opposite_crossings(previous_floquet_, c0.floquet, c1.s / previous_step_);
+    if (may_shorten && (std::abs(n1 - n0) > 2 || hidden)) {
+      shorter_step_ = true;
+      return;
+    }
+    if (n0 != n1) {
       // The crossing multiplier: at the end where it is outside the unit circle, the
       // non-trivial multiplier outside and nearest to the circle. Its class (real > 0, real < 0,
       // complex) names the point; the QZ algorithm returns real eigenvalues with Im = 0 exactly.
@@ -302,6 +418,11 @@ void PeriodicContinuer::handle_events(const Candidate& c0, const Candidate& c1, 
         const Complex z = outside.floquet.multipliers[best];
         PointType type = PointType::NS;
         if (z.imag() == 0.0) type = z.real() < 0 ? PointType::PD : PointType::BP;
+        // Two real multipliers crossing (the count changes by 2, not by a complex pair): two events.
+        if (type != PointType::NS && std::abs(n1 - n0) == 2 && may_shorten) {
+          shorter_step_ = true;
+          return;
+        }
         auto in_class = [type](Complex w) {
           if (type == PointType::NS) return w.imag() != 0.0;
           return w.imag() == 0.0 && (type == PointType::PD ? w.real() < 0 : w.real() > 0);
@@ -332,16 +453,22 @@ void PeriodicContinuer::handle_events(const Candidate& c0, const Candidate& c1, 
         const bool brackets = std::isfinite(f0) && std::isfinite(f1) &&
                               (f0 == 0.0 || f1 == 0.0 || (f0 > 0) != (f1 > 0));
         if (brackets && !(type == PointType::BP && lpc)) {
-          auto [at, br, ok] = locate(tau, f0, f1);
-          found.push_back({type, at, br, ok, track, ""});
-        } else if (!brackets && c1.s > 4.0 * s_.ds_min) {
+          // What |μ| − 1 can be computed to: the Floquet tolerance, or the multipliers' own error
+          // (that of the trivial one) if larger.
+          const double accuracy = std::max({ftol, c0.floquet.trivial_error, c1.floquet.trivial_error});
+          auto [at, br, ok, zero] = locate(tau, f0, f1, accuracy, type);
+          // The critical multiplier is the one at the located point (where the last evaluation
+          // was, or an end of the step that lay on the circle already).
+          (void)tau(at);
+          if (zero) found.push_back({type, at, br, ok, track, ""});
+        } else if (!brackets && may_shorten) {
           // The count changed but no multiplier of the crossing's class changes side over the
           // step (a complex pair met on the real axis and split within it, say): a shorter step
           // separates the two events. The HGW Fig. 7b branch lost a PD this way.
           shorter_step_ = true;
           return;
         }
-      } else if (c1.s > 4.0 * s_.ds_min) {
+      } else if (may_shorten) {
         shorter_step_ = true;
         return;
       }
@@ -350,16 +477,17 @@ void PeriodicContinuer::handle_events(const Candidate& c0, const Candidate& c1, 
   for (double v : s_.at) {
     const double a = c0.orbit.p - v, b = c1.orbit.p - v;
     if ((a < 0 && b >= 0) || (a > 0 && b <= 0)) {
-      auto [at, br, ok] = locate([v](const Candidate& c) { return c.orbit.p - v; }, a, b);
-      found.push_back({PointType::UZ, at, br, ok, Complex(), ""});
+      auto [at, br, ok, zero] = locate([v](const Candidate& c) { return c.orbit.p - v; }, a, b, 0.0, PointType::UZ);
+      if (zero) found.push_back({PointType::UZ, at, br, ok, Complex(), ""});
     }
   }
   leaves = c1.orbit.p > s_.p_max || c1.orbit.p < s_.p_min;
   std::optional<Found> end;
   if (leaves) {
     const double bound = c1.orbit.p > s_.p_max ? s_.p_max : s_.p_min;
-    auto [at, br, ok] = locate([&](const Candidate& c) { return c.orbit.p - bound; },
-                               c0.orbit.p - bound, c1.orbit.p - bound);
+    auto [at, br, ok, zero] = locate([&](const Candidate& c) { return c.orbit.p - bound; },
+                                     c0.orbit.p - bound, c1.orbit.p - bound, 0.0, PointType::EP);
+    (void)zero;  // p is continuous along the branch: the bound is crossed, zero or not
     end = Found{PointType::EP, at, br, ok, Complex(), "left the parameter range"};
     std::erase_if(found, [&](const Found& f) { return f.at.s > end->at.s; });
   }
@@ -398,6 +526,21 @@ bool PeriodicContinuer::advance() {
     if (!cand || prob_.dot(cand->tangent, cur_.tangent) < s_.min_tangent_cosine) {
       ds_ *= 0.5;
       continue;
+    }
+    // The first step is exempt from event detection (the start's multipliers are the equilibrium's):
+    // if its orbit is not where l1 puts the small cycles, it has jumped over a fold of cycles, and
+    // the fold and the bistable interval before it would be lost. A shorter first step keeps them.
+    if (branch_.points.size() == 1 && !first_step_on_predicted_side(*cand)) {
+      if (0.5 * ds_ >= s_.ds_min) {
+        ds_ *= 0.5;
+        continue;
+      }
+      if (!first_step_warned_)
+        branch_.warnings.push_back(fmt::format(
+            "the first orbit from {} lies on the side of p opposite to the one its first Lyapunov coefficient "
+            "predicts, even at the shortest step: l1's sign (or the equilibrium's stability change) is doubtful",
+            branch_.from));
+      first_step_warned_ = true;
     }
     // A branch joining two Hopf points (or returning to its own) reaches zero amplitude there, and the
     // collocation system stays regular through it: the continuation would go on into the same
@@ -449,13 +592,16 @@ bool PeriodicContinuer::advance() {
       }
     }
     if (leaves) {
-      finished_ = true;
+      finish("", true);
       return false;
     }
     arclength_ += std::sqrt(prob_.norm2(axpy(cand->orbit, -1.0, cur_.orbit)));
+    previous_floquet_ = cur_.floquet;
+    previous_step_ = cand->s;
     cur_ = std::move(*cand);
     reference_ = cur_.orbit;
     branch_.points.push_back(make_point(cur_));
+    note_untrusted(cur_);
     max_amplitude_ = std::max(max_amplitude_, amplitude(cur_.orbit));
     signatures_.push_back(sig);
     half_shift_ = d_cand;
@@ -471,6 +617,12 @@ bool PeriodicContinuer::advance() {
     }
     if (cur_.iterations <= 3) ds_ = std::min(1.5 * ds_, s_.ds_max);
     else if (cur_.iterations >= 7) ds_ = std::max(0.6 * ds_, s_.ds_min);
+    if (const auto p_end = homoclinic_limit()) {
+      stop(fmt::format("homoclinic approach: the period grew to {:.6g} while p converged to about {:.10g}",
+                       cur_.orbit.T, *p_end),
+           true);
+      return false;
+    }
     if (cur_.orbit.T > period_limit_) {
       stop(fmt::format("the period grew to {:.6g} (more than {:g} times its start): approaching a "
                        "homoclinic orbit?",
@@ -479,7 +631,7 @@ bool PeriodicContinuer::advance() {
       return false;
     }
     if (static_cast<int>(branch_.points.size()) >= s_.max_points) {
-      stop("max_points reached", true);
+      stop("max_points reached", false);  // not an end of the branch: it goes on
       return false;
     }
     return true;

@@ -15,6 +15,9 @@ struct PeriodicPoint {
   FloquetResult floquet;   ///< all n multipliers, the trivial one marked
   int n_unstable = 0;      ///< non-trivial multipliers with |μ| > 1 + floquet tolerance
   bool stable = true;
+  /// false where the multipliers are not accurate enough to tell (stable and n_unstable then mean
+  /// nothing; written as null).
+  bool stability_known = true;
   double arclength = 0.0;
   int newton_iterations = 0;
   std::string label;       ///< "LPC1", "HB2" (the start), … when this row is a special point
@@ -42,6 +45,9 @@ struct PeriodicBranch {
   std::vector<PeriodicSpecialPoint> special;
   bool complete = true;
   std::string stop_reason;
+  /// What the user must know about the branch: inaccurate multipliers, an end at max_points,
+  /// sign changes of a test function that were jumps rather than zeros, …
+  std::vector<std::string> warnings;
   PeriodicTimings timings;         ///< where the time went (benchmarks, logs)
 };
 

@@ -31,6 +31,20 @@ struct PeriodicSettings {
   int max_locate_iterations = 50;
   /// Stop when the period exceeds this multiple of the starting period (homoclinic approach).
   double period_limit_factor = 25.0;
+  /// The multipliers are not trusted where the trivial one (exactly 1) is off by more than this:
+  /// the error is relative to the unit circle's radius, the scale of every test on the multipliers;
+  /// there stability is unknown and PD / NS / BP are not detected (the fold test does not use them).
+  double multiplier_error_limit = 1e-3;
+  /// Homoclinic approach: the period has grown by at least this factor over the branch's shortest
+  /// one (a cycle near a saddle loop spends most of its period near the saddle) …
+  double homoclinic_period_factor = 2.0;
+  /// … and p converges (geometrically, while T grows) to within this fraction of the parameter
+  /// interval the branch covers: the rest of the branch is below what a plot of it resolves.
+  double homoclinic_p_resolution = 1e-4;
+  /// A located special point must have its test function within this fraction of the test
+  /// function's size at the step's ends (a smooth zero located to locate_tolerance is far below
+  /// it; a jump of the test function, e.g. a multiplier changing identity, is not).
+  double located_residual_fraction = 1e-3;
   double min_tangent_cosine = 0.5;
   bool detect = true;       ///< LPC / PD / NS / BP detection [ISP]
   std::vector<double> at;   ///< user points (UZ) at these parameter values [UZR]
@@ -45,6 +59,10 @@ struct PeriodicStart {
   std::string from;
   std::string start_label;  ///< label given to row 0 (the HB it starts from)
   PointType start_type = PointType::HB;
+  /// From a Hopf point: the side of p (+1 / −1) where l1 puts the small cycles (0 = unknown). A
+  /// first step whose orbit is not there has jumped over a fold of cycles and is shortened.
+  int cycle_side = 0;
+  double p_uncertainty = 0.0;  ///< how well the Hopf point's p is known (its bracket width)
 };
 
 /// The constant orbit at a Hopf point (u_H, p_H) with period 2π/ω and the tangent
@@ -75,6 +93,19 @@ class PeriodicContinuer {
   void add_special(PointType type, const Candidate& at, Interval bracket, bool converged,
                    Complex mu, const std::string& note);
   void add_end(const std::string& note);
+  /// Whether a point's multipliers are accurate enough to judge stability and crossings.
+  bool trusted(const FloquetResult& f) const;
+  /// The first step from a Hopf point lies where l1 puts the small cycles (true if unknown).
+  bool first_step_on_predicted_side(const Candidate& c) const;
+  /// Multipliers predicted to cross the unit circle both ways over the next step (`ratio` = its
+  /// length over the last one), which leaves their count unchanged: from the multipliers at the
+  /// step's start and at the point before it.
+  bool opposite_crossings(const FloquetResult& before, const FloquetResult& f0, double ratio) const;
+  /// The period grows while p converges: returns the estimated limit of p, or nothing.
+  std::optional<double> homoclinic_limit() const;
+  /// The branch's end: its EP, its stop reason and its warnings.
+  void finish(const std::string& reason, bool complete);
+  void note_untrusted(const Candidate& c);
 
   const PeriodicProblem& prob_;
   PeriodicSettings s_;
@@ -95,6 +126,15 @@ class PeriodicContinuer {
   Mat half_shift_;               ///< u(t) − u(t + ½) of the current orbit (see half_shift)
   double max_half_shift_ = 0.0;  ///< its largest max-norm seen on the branch
   bool finished_ = false;
+  FloquetResult previous_floquet_;  ///< multipliers of the accepted point before cur_
+  double previous_step_ = 0.0;      ///< the step that led from it to cur_
+  int cycle_side_ = 0;
+  double hopf_p_ = 0.0, hopf_p_uncertainty_ = 0.0;
+  bool first_step_warned_ = false;
+  /// Points whose multipliers are not trusted: count, parameter span, largest trivial error.
+  int untrusted_ = 0;
+  double untrusted_lo_ = 0.0, untrusted_hi_ = 0.0, untrusted_error_ = 0.0;
+  int skipped_crossings_ = 0;  ///< steps whose count change was not located (untrusted ends)
 };
 
 }  // namespace cont::po
