@@ -1,117 +1,131 @@
 #include "cont/po/floquet.hpp"
 
 #include <Eigen/Eigenvalues>
+#include <Eigen/LU>
 #include <Eigen/QR>
+#include <Eigen/SVD>
+#include <Eigen/SparseCore>
+#include <Eigen/SparseLU>
 #include <algorithm>
+#include <cmath>
+#include <limits>
 #include <numeric>
+
+#include "cont/po/periodic_schur.hpp"
 
 namespace cont::po {
 
 namespace {
-FloquetResult from_chain(const std::vector<CondensedInterval>& cond, int n, const Vec* flow, bool naive);
-}  // namespace
 
-FloquetResult floquet_multipliers(const std::vector<CondensedInterval>& cond, int n, const Vec* flow) {
-  // The trivial multiplier is exactly 1 in theory: its computed distance from 1 measures the
-  // accuracy. The orthogonal chain reduction is the stable route; where it has lost accuracy
-  // (the reduced pencil can become nearly singular for large, strongly damped systems: measured
-  // for n = 100 with multipliers down to 1e-17), the forward product of the interval transition
-  // matrices, accurate for the multipliers of largest modulus, is computed too and the result
-  // with the more accurate trivial multiplier is kept.
-  FloquetResult chain = from_chain(cond, n, flow, false);
-  if (chain.ok && chain.trivial_error <= 1e-6) return chain;
-  FloquetResult product = from_chain(cond, n, flow, true);
-  if (!chain.ok) return product;
-  return product.ok && product.trivial_error < chain.trivial_error ? product : chain;
-}
+/// The chain collapsed to P u_0 + S u_N = 0 by successive orthogonal eliminations of
+/// u_1 … u_{N−1} (Fairgrieve & Jepson).
+struct Pencil {
+  Mat P, S;
+};
 
-namespace {
-FloquetResult from_chain(const std::vector<CondensedInterval>& cond, int n, const Vec* flow, bool naive) {
-  FloquetResult res;
+Pencil collapse(const std::vector<CondensedInterval>& cond, int n) {
   const int N = static_cast<int>(cond.size());
-  if (N == 0) return res;
-  Mat P = cond[0].A, S = cond[0].B;  // P u_0 + S u_1 = 0
+  Pencil pen{cond[0].A, cond[0].B};  // P u_0 + S u_1 = 0
   Mat stacked(2 * n, n), left(2 * n, n), right(2 * n, n);
-  if (naive) {  // u_N = M u_0 with M = Π_j (−B_j⁻¹ A_j): then P = −M, S = I
-    Mat M = Mat::Identity(n, n);
-    for (int j = 0; j < N; ++j) M = (-Eigen::PartialPivLU<Mat>(cond[j].B).solve(cond[j].A)) * M;
-    P = -M;
-    S = Mat::Identity(n, n);
-  }
-  for (int j = 1; j < N && !naive; ++j) {
+  for (int j = 1; j < N; ++j) {
     // [P S 0; 0 A_j B_j] in (u_0, u_j, u_{j+1}): eliminate u_j orthogonally.
-    stacked << S, cond[j].A;
-    left << P, Mat::Zero(n, n);
+    stacked << pen.S, cond[j].A;
+    left << pen.P, Mat::Zero(n, n);
     right << Mat::Zero(n, n), cond[j].B;
     Eigen::HouseholderQR<Mat> qr(stacked);
     const auto Qt = qr.householderQ().transpose();
     left.applyOnTheLeft(Qt);
     right.applyOnTheLeft(Qt);
-    P = left.bottomRows(n);
-    S = right.bottomRows(n);
-    // Rescale the pair: multipliers are invariant under row scaling, and this keeps the entries
-    // of a long chain within floating-point range.
-    const double scale = std::max(P.cwiseAbs().maxCoeff(), S.cwiseAbs().maxCoeff());
+    pen.P = left.bottomRows(n);
+    pen.S = right.bottomRows(n);
+    // Multipliers are invariant under row scaling: this keeps a long chain in floating-point range.
+    const double scale = std::max(pen.P.cwiseAbs().maxCoeff(), pen.S.cwiseAbs().maxCoeff());
     if (scale > 0) {
-      P /= scale;
-      S /= scale;
+      pen.P /= scale;
+      pen.S /= scale;
     }
   }
-  const bool with_vectors = flow && flow->norm() > 0;
-  // The reduced relation P u_0 + S u_N = 0 leaves S well conditioned in practice (cond ~ 10 on
-  // the test problems, n up to 100): then μ are the eigenvalues of M = −S⁻¹P (Hessenberg QR).
-  // Eigen's real QZ, used only when S is nearly singular, loses accuracy on badly scaled
-  // pencils (measured: wrong leading multipliers for n = 100 with multipliers down to 1e-17).
-  CVec mu(n);
-  CMat vectors;
-  Eigen::PartialPivLU<Mat> lu(S);
-  Eigen::PartialPivLU<Mat> luP;
-  if (lu.rcond() > 1e-10) {
-    const Mat M = -lu.solve(P);
-    Eigen::EigenSolver<Mat> es(M, with_vectors);
-    if (es.info() != Eigen::Success) return res;
-    mu = es.eigenvalues();
-    if (with_vectors) vectors = es.eigenvectors();
-  } else if (luP.compute(P), luP.rcond() > 1e-10) {
-    // S singular but P not: the reciprocal multipliers ν = 1/μ are the eigenvalues of −P⁻¹S
-    // (the same eigenvectors); ν = 0 is a multiplier at infinity.
-    const Mat Minv = -luP.solve(S);
-    Eigen::EigenSolver<Mat> es(Minv, with_vectors);
-    if (es.info() != Eigen::Success) return res;
-    for (int i = 0; i < n; ++i) {
-      const Complex nu = es.eigenvalues()[i];
-      mu[i] = std::abs(nu) == 0.0 ? Complex(std::numeric_limits<double>::infinity(), 0.0) : 1.0 / nu;
+  return pen;
+}
+
+/// The factors handed to the periodic QZ, E_g u_{g+1} = A_g u_g: runs of intervals whose
+/// transition matrices Φ_j = −B_j⁻¹A_j are well conditioned multiplied out (E_g = I), every other
+/// interval kept as its own pencil (−A_j, B_j) without an inverse.
+void grouped_chain(const std::vector<CondensedInterval>& cond, int n, const FloquetSettings& s,
+                   std::vector<Mat>& A, std::vector<Mat>& E) {
+  const int N = static_cast<int>(cond.size());
+  Mat product;
+  int run = 0;  // intervals in `product`
+  int first = 0;
+  double run_phi = 1.0, run_b = 1.0;  // Π κ₂(Φ_j) and max κ(B_j) over the run
+  auto flush = [&]() {
+    if (run == 1) {  // a single interval: its own pencil, no inverse formed
+      A.push_back(-cond[first].A);
+      E.push_back(cond[first].B);
+    } else if (run > 1) {
+      A.push_back(product);
+      E.push_back(Mat::Identity(n, n));
     }
-    if (with_vectors) vectors = es.eigenvectors();
-  } else {
-    Eigen::GeneralizedEigenSolver<Mat> ges(P, Mat(-S), with_vectors);
-    if (ges.info() != Eigen::Success) return res;
-    const CVec alphas = ges.alphas();
-    const Vec betas = ges.betas();
-    for (int i = 0; i < n; ++i) {
-      if (betas[i] == 0.0) mu[i] = Complex(std::numeric_limits<double>::infinity(), 0.0);
-      else mu[i] = alphas[i] / betas[i];
+    run = 0;
+    run_phi = run_b = 1.0;
+  };
+  for (int j = 0; j < N; ++j) {
+    const Eigen::PartialPivLU<Mat> luB(cond[j].B);
+    const Mat phi = -luB.solve(cond[j].A);
+    // κ₂(Φ_j) from the eigenvalues of ΦᵀΦ (only whether it is below the bound matters, far
+    // from the square-root loss); κ(B_j) measures the error of forming Φ_j by the solve. The
+    // product's error is a multiplicative perturbation below eps·Πκ₂(Φ)·max κ(B) (first order).
+    const Eigen::SelfAdjointEigenSolver<Mat> es(phi.transpose() * phi, Eigen::EigenvaluesOnly);
+    const double lo = es.eigenvalues()[0], hi = es.eigenvalues()[n - 1];
+    const double k_phi = lo > 0.0 ? std::sqrt(hi / lo) : std::numeric_limits<double>::infinity();
+    const double k_b = 1.0 / luB.rcond();
+    if (!std::isfinite(k_phi) || !std::isfinite(k_b) || k_phi * k_b > s.group_condition) {
+      flush();
+      first = j, run = 1;
+      flush();
+      continue;
     }
-    if (with_vectors) vectors = ges.eigenvectors();
+    if (run > 0 && run_phi * k_phi * std::max(run_b, k_b) > s.group_condition) flush();
+    if (run == 0) first = j, product = phi;
+    else product = phi * product;
+    ++run;
+    run_phi *= k_phi;
+    run_b = std::max(run_b, k_b);
   }
+  flush();
+}
+
+/// The right null vector of P + μS: u_0 of the eigenfunction of μ (u_N = μu_0).
+CVec null_vector(const Pencil& pen, Complex mu) {
+  const CMat K = pen.P.cast<Complex>() + mu * pen.S.cast<Complex>();
+  Eigen::JacobiSVD<CMat> svd(K, Eigen::ComputeFullV);
+  return svd.matrixV().col(K.cols() - 1);
+}
+
+/// Sorted by decreasing modulus, the trivial multiplier marked and its error recorded.
+FloquetResult finish(const CVec& mu, const std::vector<CondensedInterval>& cond, int n, const Vec* flow,
+                     const FloquetSettings& s, const Pencil* known_pencil) {
+  FloquetResult res;
   std::vector<int> order(n);
   std::iota(order.begin(), order.end(), 0);
-  std::sort(order.begin(), order.end(), [&](int a, int b) { return std::abs(mu[a]) > std::abs(mu[b]); });
+  std::stable_sort(order.begin(), order.end(),
+                   [&](int a, int b) { return std::abs(mu[a]) > std::abs(mu[b]); });
   res.multipliers.resize(n);
   for (int i = 0; i < n; ++i) res.multipliers[i] = mu[order[i]];
   double best = std::numeric_limits<double>::infinity();
+  std::vector<int> candidates;
   for (int i = 0; i < n; ++i) {
     const double d = std::abs(res.multipliers[i] - 1.0);
     if (d < best) best = d, res.trivial = i;
+    if (d <= s.trivial_window) candidates.push_back(i);
   }
-  if (with_vectors) {
-    const CMat& V = vectors;
+  // Several multipliers near 1: the trivial one is the one whose eigenvector is the flow.
+  if (flow && flow->norm() > 0 && candidates.size() > 1) {
+    const Pencil pen = known_pencil ? *known_pencil : collapse(cond, n);
     const CVec f = flow->cast<Complex>() / flow->norm();
     double align = -1.0;
-    for (int i = 0; i < n; ++i) {
-      const Complex z = res.multipliers[i];
-      if (std::abs(z - 1.0) > 0.05) continue;
-      const CVec v = V.col(order[i]);
+    for (int i : candidates) {
+      const CVec v = null_vector(pen, res.multipliers[i]);
       const double c = std::abs(v.dot(f)) / std::max(1e-300, v.norm());
       if (c > align) align = c, res.trivial = i;
     }
@@ -121,13 +135,116 @@ FloquetResult from_chain(const std::vector<CondensedInterval>& cond, int n, cons
   return res;
 }
 
+/// The previous route, kept as the fallback if the periodic QZ fails: the eigenvalues of the
+/// collapsed pencil, as −S⁻¹P (or of the explicit product M with `naive`). Accurate only to
+/// eps·|μ_max| in absolute terms.
+bool collapsed_eigenvalues(const Pencil& pen, int n, CVec& mu) {
+  mu.resize(n);
+  Eigen::PartialPivLU<Mat> lu(pen.S);
+  Eigen::PartialPivLU<Mat> luP;
+  // Reciprocal condition below which S (or P) is treated as singular and the QZ used instead.
+  constexpr double kSingular = 1e-10;
+  if (lu.rcond() > kSingular) {
+    Eigen::EigenSolver<Mat> es(Mat(-lu.solve(pen.P)), false);
+    if (es.info() != Eigen::Success) return false;
+    mu = es.eigenvalues();
+  } else if (luP.compute(pen.P), luP.rcond() > kSingular) {
+    // The reciprocal multipliers ν = 1/μ are the eigenvalues of −P⁻¹S; ν = 0 is μ = ∞.
+    Eigen::EigenSolver<Mat> es(Mat(-luP.solve(pen.S)), false);
+    if (es.info() != Eigen::Success) return false;
+    for (int i = 0; i < n; ++i) {
+      const Complex nu = es.eigenvalues()[i];
+      mu[i] = std::abs(nu) == 0.0 ? Complex(std::numeric_limits<double>::infinity(), 0.0) : 1.0 / nu;
+    }
+  } else {
+    Eigen::GeneralizedEigenSolver<Mat> ges(pen.P, Mat(-pen.S), false);
+    if (ges.info() != Eigen::Success) return false;
+    for (int i = 0; i < n; ++i)
+      mu[i] = ges.betas()[i] == 0.0 ? Complex(std::numeric_limits<double>::infinity(), 0.0)
+                                    : ges.alphas()[i] / ges.betas()[i];
+  }
+  return true;
+}
+
+FloquetResult fallback(const std::vector<CondensedInterval>& cond, int n, const Vec* flow,
+                       const FloquetSettings& s) {
+  const Pencil pen = collapse(cond, n);
+  CVec mu;
+  FloquetResult chain;
+  if (collapsed_eigenvalues(pen, n, mu)) chain = finish(mu, cond, n, flow, s, &pen);
+  // The explicit product is accurate for the largest multipliers: where the collapsed pencil has
+  // lost even the trivial one, keep whichever is better.
+  Mat M = Mat::Identity(n, n);
+  for (const auto& c : cond) M = (-Eigen::PartialPivLU<Mat>(c.B).solve(c.A)) * M;
+  const Pencil naive{-M, Mat::Identity(n, n)};
+  FloquetResult product;
+  if (collapsed_eigenvalues(naive, n, mu)) product = finish(mu, cond, n, flow, s, &pen);
+  if (!chain.ok) return product;
+  return product.ok && product.trivial_error < chain.trivial_error ? product : chain;
+}
+
 }  // namespace
+
+FloquetResult floquet_multipliers(const std::vector<CondensedInterval>& cond, int n, const Vec* flow,
+                                  const FloquetSettings& s) {
+  if (cond.empty() || n <= 0) return {};
+  std::vector<Mat> A, E;
+  grouped_chain(cond, n, s, A, E);
+  const PeriodicEigenvalues pe = periodic_eigenvalues(std::move(A), std::move(E));
+  if (!pe.ok) return fallback(cond, n, flow, s);
+  FloquetResult res = finish(pe.values, cond, n, flow, s, nullptr);
+  res.periodic_schur = true;
+  return res;
+}
 
 int count_unstable_multipliers(const FloquetResult& f, double tol) {
   int k = 0;
   for (int i = 0; i < f.multipliers.size(); ++i)
     if (i != f.trivial && std::abs(f.multipliers[i]) > 1.0 + tol) ++k;
   return k;
+}
+
+Mat floquet_eigenfunction(const std::vector<CondensedInterval>& cond, int n, double mu) {
+  const int N = static_cast<int>(cond.size());
+  if (N == 0) return Mat();
+  // The periodic chain A_j u_j + B_j u_{j+1} = 0, u_N = μ u_0, in (u_0 … u_{N−1}): singular at
+  // an exact multiplier, so a solve with any right-hand side is dominated by the eigenfunction.
+  auto factor = [&](double m, Eigen::SparseLU<Eigen::SparseMatrix<double>>& lu) {
+    std::vector<Eigen::Triplet<double>> trip;
+    trip.reserve(static_cast<std::size_t>(2) * N * n * n);
+    for (int j = 0; j < N; ++j) {
+      const int next = (j + 1) % N;
+      const double w = j + 1 == N ? m : 1.0;
+      for (int r = 0; r < n; ++r)
+        for (int q = 0; q < n; ++q) {
+          trip.emplace_back(j * n + r, j * n + q, cond[j].A(r, q));
+          trip.emplace_back(j * n + r, next * n + q, w * cond[j].B(r, q));
+        }
+    }
+    Eigen::SparseMatrix<double> K(N * n, N * n);
+    K.setFromTriplets(trip.begin(), trip.end());
+    lu.compute(K);
+    return lu.info() == Eigen::Success;
+  };
+  Eigen::SparseLU<Eigen::SparseMatrix<double>> lu;
+  // An exactly singular factorisation: the multiplier moved off by √eps relative, still far
+  // closer than any other multiplier of a located PD/BP point.
+  if (!factor(mu, lu) && !factor(mu * (1.0 + std::sqrt(std::numeric_limits<double>::epsilon())), lu))
+    return Mat();
+  Vec x(N * n);
+  for (int i = 0; i < x.size(); ++i) x[i] = 1.0 + std::sin(1.0 + i);  // no special direction
+  // Two steps of inverse iteration: the error of μ is ~eps, the gap to the next singular value O(1).
+  for (int it = 0; it < 2; ++it) {
+    x = lu.solve(x);
+    if (lu.info() != Eigen::Success || !x.allFinite() || x.norm() == 0.0) return Mat();
+    x /= x.norm();
+  }
+  Mat U(n, N + 1);
+  for (int j = 0; j < N; ++j) U.col(j) = x.segment(j * n, n);
+  U.col(N) = mu * U.col(0);
+  const double u0 = U.col(0).norm();
+  if (u0 == 0.0) return Mat();
+  return U / u0;
 }
 
 }  // namespace cont::po

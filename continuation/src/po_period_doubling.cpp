@@ -1,45 +1,48 @@
 #include "cont/po/period_doubling.hpp"
 
-#include <Eigen/Eigenvalues>
-#include <Eigen/LU>
+#include <cmath>
+#include <limits>
 #include <stdexcept>
 
+#include "cont/po/floquet.hpp"
+
 namespace cont::po {
+
+namespace {
+/// A located PD point's multiplier is −1 to the location tolerance; this only guards against a
+/// call at a point that is not a PD (the next multiplier is then typically O(1) away).
+constexpr double kNearMinusOne = 0.05;
+}  // namespace
 
 PeriodicStart start_from_period_doubling(const PeriodicProblem& prob, const Orbit& o,
                                          const std::string& label) {
   const int n = prob.n(), m = o.m, N = o.intervals();
   const auto cond = condense(prob.linearize(o, true), n, m);
-  // Interval transition matrices Φ_j = −B_j⁻¹A_j; the eigenvector of the monodromy for −1 is
-  // propagated through them (it is a neutral direction, so the propagation is well behaved).
-  std::vector<Mat> phi(N);
-  Mat M = Mat::Identity(n, n);
-  for (int j = 0; j < N; ++j) {
-    phi[j] = -Eigen::PartialPivLU<Mat>(cond[j].B).solve(cond[j].A);
-    M = phi[j] * M;
-  }
-  Eigen::EigenSolver<Mat> es(M);
+  // The multiplier −1 from the periodic QZ (accurate whatever the other multipliers' size), and
+  // its eigenfunction from the periodic chain itself: propagating v0 through the interval
+  // transition matrices would amplify every error in an unstable direction (e^36 for a strongly
+  // unstable cycle).
+  const FloquetResult f = floquet_multipliers(cond, n);
   int best = -1;
   double d = std::numeric_limits<double>::infinity();
-  for (int i = 0; i < n; ++i) {
-    const double e = std::abs(es.eigenvalues()[i] - Complex(-1.0, 0.0));
+  for (int i = 0; f.ok && i < f.multipliers.size(); ++i) {
+    const double e = std::abs(f.multipliers[i] - Complex(-1.0, 0.0));
     if (e < d) d = e, best = i;
   }
-  if (best < 0 || d > 0.05) throw std::runtime_error("period doubling: no Floquet multiplier near -1");
-  Vec v0 = es.eigenvectors().col(best).real();
-  v0.normalize();
+  if (best < 0 || d > kNearMinusOne || f.multipliers[best].imag() != 0.0)
+    throw std::runtime_error("period doubling: no Floquet multiplier near -1");
+  const Mat Umesh = floquet_eigenfunction(cond, n, f.multipliers[best].real());
+  if (Umesh.size() == 0) throw std::runtime_error("period doubling: the eigenfunction of -1 failed");
   Mat V(n, o.nodes());
-  Vec a = v0;
   for (int j = 0; j < N; ++j) {
-    const Vec b = phi[j] * a;
+    const auto a = Umesh.col(j), b = Umesh.col(j + 1);
     V.col(j * m) = a;
     if (m > 1) {
       const Vec c = cond[j].Ca * a + cond[j].Cb * b;
       for (int k = 1; k < m; ++k) V.col(j * m + k) = c.segment((k - 1) * n, n);
     }
-    a = b;
   }
-  V.col(N * m) = a;  // ≈ −v0
+  V.col(N * m) = Umesh.col(N);  // ≈ −u_0
 
   PeriodicStart st;
   Orbit& d2 = st.orbit;
