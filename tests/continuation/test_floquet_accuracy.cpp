@@ -233,7 +233,7 @@ TEST_CASE("a PD at p = 0.25 is found on a cycle with a multiplier e^36 at defaul
   for (const auto& pt : br.points) CHECK(pt.floquet.trivial_error < 1e-6);
 }
 
-TEST_CASE("PD switching next to a multiplier e^36 gives the doubled orbit of radius sqrt(p - 0.25)") {
+TEST_CASE("PD switching next to a multiplier e^36 gives the doubled orbit of transverse radius the root of p - 0.25") {
   Labeler labels;
   const PeriodicBranch br = follow_stiff_cycle(labels);
   const PeriodicSpecialPoint* pd = nullptr;
