@@ -143,6 +143,27 @@ ModelSpec read_model(const Reader& r, const toml::table& root) {
   return m;
 }
 
+/// [continuation.periodic] ds, ds_min, ds_max: each > 0 and, among those given, ds_min ≤ ds ≤ ds_max
+/// (the defaults, made per run, yield to the limits given here).
+void read_periodic_steps(const Reader& r, const toml::table& pt, PeriodicSpec& per) {
+  auto positive = [&](const char* key, std::optional<double>& out) {
+    if (auto v = pt.get(key)) {
+      const std::string name = std::string("continuation.periodic.") + key;
+      out = r.number(*v, name);
+      if (!(*out > 0)) r.fail(name, "must be > 0");
+    }
+  };
+  positive("ds", per.ds);
+  positive("ds_min", per.ds_min);
+  positive("ds_max", per.ds_max);
+  if (per.ds_min && per.ds_max && !(*per.ds_min <= *per.ds_max))
+    r.fail("continuation.periodic.ds_min", "must not exceed ds_max");
+  if (per.ds && per.ds_min && !(*per.ds_min <= *per.ds))
+    r.fail("continuation.periodic.ds", fmt::format("must not be below ds_min = {:g}", *per.ds_min));
+  if (per.ds && per.ds_max && !(*per.ds <= *per.ds_max))
+    r.fail("continuation.periodic.ds", fmt::format("must not exceed ds_max = {:g}", *per.ds_max));
+}
+
 ContinuationSpec read_continuation(const Reader& r, const toml::table& root, PeriodicSpec& per) {
   ContinuationSpec c;
   const toml::node* node = root.get("continuation");
@@ -199,7 +220,8 @@ ContinuationSpec read_continuation(const Reader& r, const toml::table& root, Per
   }
   if (auto p = t.get("periodic")) {
     const toml::table& pt = r.table(*p, "continuation.periodic");
-    r.only_keys(pt, "continuation.periodic", {"enabled", "ntst", "ncol", "max_points", "range"});
+    r.only_keys(pt, "continuation.periodic",
+                {"enabled", "ntst", "ncol", "max_points", "range", "ds", "ds_min", "ds_max"});
     if (auto v = pt.get("enabled")) per.enabled = r.boolean(*v, "continuation.periodic.enabled");
     auto count = [&](const char* key, int& out, int lo, int hi) {
       if (auto v = pt.get(key)) {
@@ -220,6 +242,7 @@ ContinuationSpec read_continuation(const Reader& r, const toml::table& root, Per
       if (!(lo < hi)) r.fail("continuation.periodic.range", "empty range: need lo < hi");
       per.range = std::make_pair(lo, hi);
     }
+    read_periodic_steps(r, pt, per);
   }
   return c;
 }

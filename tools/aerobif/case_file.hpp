@@ -42,6 +42,9 @@ struct PeriodicSpec {
   int ncol = 4;
   int max_points = 200;
   std::optional<std::pair<double, double>> range;
+  /// Steps in the periodic arclength norm ∫|u|²dt + T² + p² [DS, DSMIN, DSMAX]; unset = derived
+  /// per run from the branch's own scale (see default_periodic_steps in lco_runs.hpp).
+  std::optional<double> ds, ds_min, ds_max;
 };
 
 /// [plot]

@@ -18,6 +18,9 @@
 namespace aerobif {
 namespace {
 
+/// The equilibrium continuer's stop reason at its point budget (it marks that end complete).
+constexpr const char* kMaxPointsReached = "max_points reached";
+
 std::atomic<bool> g_interrupted{false};
 extern "C" void on_sigint(int) { g_interrupted = true; }
 
@@ -52,7 +55,7 @@ std::string describe_periodic(const cont::po::PeriodicSpecialPoint& sp, const st
 }  // namespace
 
 int run_diagram(const DiagramOptions& opt) {
-  const CaseSpec spec = read_case_file(opt.case_file, opt.set);
+  CaseSpec spec = read_case_file(opt.case_file, opt.set);  // the periodic steps are resolved later
   ModelInstance model = make_model(spec);
   const int free = model.param_index(spec.continuation.parameter);
   if (free < 0) {
@@ -138,6 +141,12 @@ int run_diagram(const DiagramOptions& opt) {
     dir.finish_branch(br);
     if (!br.complete)
       warnings.push_back(fmt::format("branch {} stopped early: {}", br.id, br.stop_reason));
+    else if (br.stop_reason == kMaxPointsReached) {
+      // The continuer counts it a regular end; it is not one: the branch goes on past its last point.
+      warnings.push_back(fmt::format("branch {} stopped early: {} (raise continuation.max_points or ds_max)",
+                                     br.id, br.stop_reason));
+      run.complete = false;
+    }
   }
   std::vector<cont::po::PeriodicBranch> lcos;
   dir.write_results(run.branches, lcos, run.complete, warnings);
@@ -163,13 +172,18 @@ int run_diagram(const DiagramOptions& opt) {
     std::signal(SIGINT, on_sigint);
     const int first_id = static_cast<int>(run.branches.size()) + 1;
     try {
-      if (restart && restart->kind == RestartPoint::Kind::periodic) {
+      std::vector<HopfSeed> seeds = hopf_seeds(run.branches);
+      if (restart && restart->kind == RestartPoint::Kind::hopf)
+        seeds = {{restart->u, restart->p, restart->omega, restart->q, restart->label}};
+      const bool from_orbit = restart && restart->kind == RestartPoint::Kind::periodic;
+      // The periodic steps' defaults depend on the starting periods, known only now: the manifest
+      // is written again with them, so that it re-runs exactly this case.
+      resolve_periodic_steps(spec, from_orbit ? restart->orbit.T : longest_period(seeds));
+      dir.write_manifest(opt.argv);
+      if (from_orbit) {
         lcos = run_lco_from_orbit(model, free, spec, restart->orbit, restart->label, restart->type, labels,
                                   first_id, lobs);
       } else {
-        std::vector<HopfSeed> seeds = hopf_seeds(run.branches);
-        if (restart && restart->kind == RestartPoint::Kind::hopf)
-          seeds = {{restart->u, restart->p, restart->omega, restart->q, restart->label}};
         lcos = run_lco_branches(model, free, spec, seeds, labels, first_id, lobs);
       }
     } catch (const std::runtime_error& e) {
@@ -183,6 +197,7 @@ int run_diagram(const DiagramOptions& opt) {
         warnings.push_back(fmt::format("LCO branch {} (from {}) stopped early: {}", br.id, br.from, br.stop_reason));
         complete = false;
       }
+      for (const auto& w : br.warnings) warnings.push_back(fmt::format("LCO branch {} (from {}): {}", br.id, br.from, w));
     }
     dir.write_results(run.branches, lcos, complete, warnings);
   }
@@ -207,12 +222,9 @@ int run_diagram(const DiagramOptions& opt) {
     }
   }
   for (const auto& w : warnings) dir.log("warning: " + w);
-  if (!complete) {
-    for (const auto& w : warnings)
-      if (w.rfind("no plot", 0) != 0) fmt::print(stderr, "aerobif: warning: {}\n", w);
-    return exit_partial;
-  }
-  return exit_ok;
+  for (const auto& w : warnings)
+    if (w.rfind("no plot", 0) != 0) fmt::print(stderr, "aerobif: warning: {}\n", w);
+  return complete ? exit_ok : exit_partial;
 }
 
 }  // namespace aerobif

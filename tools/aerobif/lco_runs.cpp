@@ -1,5 +1,7 @@
 #include "aerobif/lco_runs.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <deque>
 #include <fmt/format.h>
 
@@ -7,7 +9,27 @@
 
 namespace aerobif {
 
-cont::po::PeriodicSettings periodic_settings(const CaseSpec& spec) {
+void resolve_periodic_steps(CaseSpec& spec, double start_period) {
+  PeriodicSpec& per = spec.periodic;
+  const auto range = per.range.value_or(std::make_pair(spec.continuation.lo, spec.continuation.hi));
+  const double scale = (range.second - range.first) + std::abs(start_period);
+  // A default yields to the limits the case gives (ds_min ≤ ds ≤ ds_max holds among given values).
+  if (!per.ds_max) per.ds_max = std::max(0.05 * scale, per.ds.value_or(0.0));
+  if (!per.ds_min) per.ds_min = std::min(1e-9 * scale, per.ds.value_or(*per.ds_max));
+  per.ds_min = std::min(*per.ds_min, *per.ds_max);
+  if (!per.ds) per.ds = std::clamp(0.01 * scale, *per.ds_min, *per.ds_max);
+}
+
+double longest_period(const std::vector<HopfSeed>& seeds) {
+  double t = 0.0;
+  for (const HopfSeed& s : seeds)
+    if (s.omega > 0) t = std::max(t, 2.0 * M_PI / s.omega);
+  return t;
+}
+
+cont::po::PeriodicSettings periodic_settings(const CaseSpec& spec, double start_period) {
+  CaseSpec resolved = spec;
+  resolve_periodic_steps(resolved, start_period);
   cont::po::PeriodicSettings ps;
   const cont::Settings& s = spec.continuation.settings;
   ps.ntst = spec.periodic.ntst;
@@ -16,20 +38,42 @@ cont::po::PeriodicSettings periodic_settings(const CaseSpec& spec) {
   const auto range = spec.periodic.range.value_or(std::make_pair(spec.continuation.lo, spec.continuation.hi));
   ps.p_min = range.first;
   ps.p_max = range.second;
-  ps.ds = s.ds;
-  ps.ds_min = s.ds_min;
-  ps.ds_max = s.ds_max;
+  ps.ds = *resolved.periodic.ds;
+  ps.ds_min = *resolved.periodic.ds_min;
+  ps.ds_max = *resolved.periodic.ds_max;
   ps.corrector.tolerance = std::max(s.tolerance, 1e-10);
   ps.at = s.at;
   return ps;
 }
 
+namespace {
+/// +1 / −1: the side of the Hopf point on the branch where the equilibrium has more unstable
+/// eigenvalues (the neighbouring rows of the HB row); 0 if they do not differ.
+int unstable_side(const cont::Branch& br, std::size_t row) {
+  if (row == 0 || row + 1 >= br.points.size()) return 0;
+  const cont::Point& a = br.points[row - 1];
+  const cont::Point& b = br.points[row + 1];
+  const int dn = b.n_unstable - a.n_unstable;
+  const double dp = b.p - a.p;
+  if (dn == 0 || dp == 0) return 0;
+  return (dn > 0) == (dp > 0) ? 1 : -1;
+}
+}  // namespace
+
 std::vector<HopfSeed> hopf_seeds(const std::vector<cont::Branch>& eq) {
   std::vector<HopfSeed> out;
   for (const cont::Branch& br : eq)
     for (const cont::SpecialPoint& hb : br.special)
-      if (hb.type == cont::PointType::HB && hb.critical_vectors.cols() > 0)
-        out.push_back({hb.point.u, hb.point.p, hb.omega, hb.critical_vectors.col(0), hb.label});
+      if (hb.type == cont::PointType::HB && hb.critical_vectors.cols() > 0) {
+        HopfSeed seed{hb.point.u, hb.point.p, hb.omega, hb.critical_vectors.col(0), hb.label};
+        // Normal form r' = r(α(p − p_H) + l1 r²): cycles where α(p − p_H)/l1 < 0, i.e. on the
+        // unstable side of the equilibrium if l1 < 0, on its stable side if l1 > 0.
+        const int unstable = unstable_side(br, hb.row);
+        if (std::isfinite(hb.first_lyapunov) && hb.first_lyapunov != 0.0 && hb.criticality != "degenerate")
+          seed.cycle_side = hb.first_lyapunov < 0 ? unstable : -unstable;
+        seed.p_uncertainty = std::abs(hb.bracket.hi - hb.bracket.lo);
+        out.push_back(std::move(seed));
+      }
   return out;
 }
 
@@ -68,7 +112,7 @@ std::vector<cont::po::PeriodicBranch> run_lco_branches(const ModelInstance& mode
                                                        cont::Labeler& labels, int first_id,
                                                        const LcoObserver& observer) {
   std::vector<cont::po::PeriodicBranch> out;
-  const cont::po::PeriodicSettings ps = periodic_settings(spec);
+  const cont::po::PeriodicSettings ps = periodic_settings(spec, longest_period(seeds));
   cont::po::PeriodicProblem prob(model.system, model.params, free, ps.ncol);
   // Work: the Hopf seeds, then the period-doubled branch at every PD of their branches. PDs of the
   // doubled branches are reported, not followed (a cascade, as in Fig. 7b past 19 m/s, multiplies
@@ -89,6 +133,10 @@ std::vector<cont::po::PeriodicBranch> run_lco_branches(const ModelInstance& mode
     try {
       start = w.hopf ? cont::po::start_from_hopf(prob, w.hopf->u, w.hopf->p, w.hopf->omega, w.hopf->q, ps, w.label)
                      : cont::po::start_from_period_doubling(prob, w.pd_orbit, w.label);
+      if (w.hopf) {
+        start.cycle_side = w.hopf->cycle_side;
+        start.p_uncertainty = w.hopf->p_uncertainty;
+      }
     } catch (const std::runtime_error&) {
       continue;  // no multiplier near −1 at this PD after all: nothing to switch onto
     }
@@ -111,7 +159,7 @@ std::vector<cont::po::PeriodicBranch> run_lco_from_orbit(const ModelInstance& mo
                                                          cont::Labeler& labels, int first_id,
                                                          const LcoObserver& observer) {
   std::vector<cont::po::PeriodicBranch> out;
-  cont::po::PeriodicSettings ps = periodic_settings(spec);
+  cont::po::PeriodicSettings ps = periodic_settings(spec, orbit.T);
   ps.ncol = orbit.m;
   cont::Vec params = model.params;
   params[free] = orbit.p;

@@ -129,7 +129,8 @@ void RunDirectory::write_results(const std::vector<cont::Branch>& branches,
     jb["id"] = br.id;
     jb["kind"] = br.kind;
     jb["from"] = br.from;
-    jb["complete"] = br.complete;
+    // The equilibrium continuer counts its point budget a regular end; the branch goes on past it.
+    jb["complete"] = br.complete && br.stop_reason != "max_points reached";
     jb["stop_reason"] = br.stop_reason;
     json pts = json::array();
     for (const cont::Point& pt : br.points) {
@@ -195,12 +196,14 @@ void RunDirectory::write_results(const std::vector<cont::Branch>& branches,
     jb["from"] = br.from;
     jb["complete"] = br.complete;
     jb["stop_reason"] = br.stop_reason;
+    jb["warnings"] = br.warnings;
     auto extremes = [&](const cont::po::PeriodicPoint& pt, json& into) {
       const OrbitSummary sum = summarize_orbit(pt.orbit, model_, free_);
       into["p"] = pt.orbit.p;
       into["period"] = pt.orbit.T;
-      into["stable"] = pt.stable;
-      into["n_unstable"] = pt.n_unstable;
+      // null where the multipliers are too inaccurate to tell (the branch's warnings say where).
+      into["stable"] = pt.stability_known ? json(pt.stable) : json(nullptr);
+      into["n_unstable"] = pt.stability_known ? json(pt.n_unstable) : json(nullptr);
       into["min"] = vec_json(sum.min);
       into["max"] = vec_json(sum.max);
       json m = json::object();
@@ -303,6 +306,10 @@ std::string resolved_case_text(const CaseSpec& spec, const ModelInstance& instan
   per.insert("ntst", spec.periodic.ntst);
   per.insert("ncol", spec.periodic.ncol);
   per.insert("max_points", spec.periodic.max_points);
+  // The steps' defaults depend on the starting period: written once resolved (see cmd_diagram).
+  if (spec.periodic.ds) per.insert("ds", *spec.periodic.ds);
+  if (spec.periodic.ds_min) per.insert("ds_min", *spec.periodic.ds_min);
+  if (spec.periodic.ds_max) per.insert("ds_max", *spec.periodic.ds_max);
   const auto range = spec.periodic.range.value_or(std::make_pair(c.lo, c.hi));
   per.insert("range", toml::array{range.first, range.second});
   ct.insert("periodic", per);

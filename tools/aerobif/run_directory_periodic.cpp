@@ -51,8 +51,10 @@ void RunDirectory::write_periodic_row(std::ofstream& out, const cont::po::Period
   const cont::po::PeriodicPoint& pt = branch.points[row];
   const OrbitSummary sum = summarize_orbit(pt.orbit, model_, free_);
   out << row << ',' << pt.label << ',' << (pt.label.empty() ? "" : std::string(cont::to_string(pt.type)))
-      << fmt::format(",{:.15g},{:.15g},{:.10g},{},{}", pt.orbit.p, pt.orbit.T, pt.arclength, pt.n_unstable,
-                     pt.stable ? 1 : 0);
+      << fmt::format(",{:.15g},{:.15g},{:.10g}", pt.orbit.p, pt.orbit.T, pt.arclength);
+  // Where the multipliers are not accurate enough the stability is unknown: both fields empty.
+  if (pt.stability_known) out << fmt::format(",{},{}", pt.n_unstable, pt.stable ? 1 : 0);
+  else out << ",,";
   for (int i = 0; i < sum.min.size(); ++i) out << fmt::format(",{:.12g},{:.12g}", sum.min[i], sum.max[i]);
   for (int i = 0; i < sum.mon_min.size(); ++i) out << fmt::format(",{:.12g},{:.12g}", sum.mon_min[i], sum.mon_max[i]);
   out << fmt::format(",{:.3g}", pt.floquet.trivial_error);
