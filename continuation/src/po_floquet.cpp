@@ -57,7 +57,7 @@ void grouped_chain(const std::vector<CondensedInterval>& cond, int n, const Floq
   Mat product;
   int run = 0;  // intervals in `product`
   int first = 0;
-  double run_phi = 1.0, run_b = 1.0;  // Π κ₂(Φ_j) and max κ(B_j) over the run
+  double run_phi = 1.0;  // Π κ₂(Φ_j) over the run
   auto flush = [&]() {
     if (run == 1) {  // a single interval: its own pencil, no inverse formed
       A.push_back(-cond[first].A);
@@ -67,30 +67,29 @@ void grouped_chain(const std::vector<CondensedInterval>& cond, int n, const Floq
       E.push_back(Mat::Identity(n, n));
     }
     run = 0;
-    run_phi = run_b = 1.0;
+    run_phi = 1.0;
   };
   for (int j = 0; j < N; ++j) {
     const Eigen::PartialPivLU<Mat> luB(cond[j].B);
     const Mat phi = -luB.solve(cond[j].A);
     // κ₂(Φ_j) from the eigenvalues of ΦᵀΦ (only whether it is below the bound matters, far
-    // from the square-root loss); κ(B_j) measures the error of forming Φ_j by the solve. The
-    // product's error is a multiplicative perturbation below eps·Πκ₂(Φ)·max κ(B) (first order).
+    // from the square-root loss). The product's rounding is a multiplicative perturbation
+    // (I + Δ) with ‖Δ‖ ≲ eps·Πκ₂(Φ_j) to first order. Forming Φ_j by the solve costs eps·κ(B_j),
+    // no more than the periodic QZ's own backward error in the pencil (−A_j, B_j) does.
     const Eigen::SelfAdjointEigenSolver<Mat> es(phi.transpose() * phi, Eigen::EigenvaluesOnly);
     const double lo = es.eigenvalues()[0], hi = es.eigenvalues()[n - 1];
     const double k_phi = lo > 0.0 ? std::sqrt(hi / lo) : std::numeric_limits<double>::infinity();
-    const double k_b = 1.0 / luB.rcond();
-    if (!std::isfinite(k_phi) || !std::isfinite(k_b) || k_phi * k_b > s.group_condition) {
+    if (!phi.allFinite() || !std::isfinite(k_phi) || k_phi > s.group_condition) {
       flush();
       first = j, run = 1;
       flush();
       continue;
     }
-    if (run > 0 && run_phi * k_phi * std::max(run_b, k_b) > s.group_condition) flush();
+    if (run > 0 && run_phi * k_phi > s.group_condition) flush();
     if (run == 0) first = j, product = phi;
     else product = phi * product;
     ++run;
     run_phi *= k_phi;
-    run_b = std::max(run_b, k_b);
   }
   flush();
 }
