@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <optional>
 
+#include <fmt/format.h>
+
 #include "cont/illinois.hpp"
 
 namespace cont {
@@ -75,8 +77,38 @@ struct Event {
   CurvePointData data;
   Interval bracket;
   bool converged = false;
+  bool holds = true;  ///< the test's defining condition holds at z (else: a pole, jump or collision)
   std::string note;
 };
+
+/// Whether a located sign change is a zero of the test function (not a pole or jump); `why` gets
+/// the numbers when it is not.
+bool zero_holds(const IllinoisResult& r, PointType type, double f0, double f1, double fraction,
+                std::string& why) {
+  const double scale = std::max(std::abs(f0), std::abs(f1));
+  if (is_zero_at(r, scale, fraction)) return true;
+  why = fmt::format("the {} test function changed sign without a zero: |f| = {:.3g} at the located point, "
+                    "against {:.3g} at the step's ends (a pole or a jump), not a {}",
+                    to_string(type), std::abs(r.f_s), scale, to_string(type));
+  return false;
+}
+
+/// Whether a located spectral event meets its defining condition (an eigenvalue on the axis).
+bool axis_holds(const CurvePointData& d, std::size_t i, double fraction, std::string& why) {
+  if (i >= d.tests.size()) return false;
+  const double defect = d.tests[i].defect;
+  if (std::isnan(defect)) return true;  // no defect given: the count alone decides
+  if (defect <= fraction) return true;
+  const PointType t = d.tests[i].type;
+  why = std::isinf(defect)
+            ? fmt::format("an eigenvalue count changed but no {} eigenvalue lies on the axis (none is complex): "
+                          "eigenvalues collided off the axis, not a {}", t == PointType::HH ? "second complex" : "",
+                          to_string(t))
+            : fmt::format("an eigenvalue count changed but the nearest eigenvalue is {:.3g} of the spectrum's scale "
+                          "from the axis: eigenvalues collided off the axis, not a {}",
+                          defect, to_string(t));
+  return false;
+}
 
 class Follower {
  public:
@@ -184,6 +216,10 @@ class Follower {
     std::sort(events.begin(), events.end(), [](const Event& a, const Event& b) { return a.s < b.s; });
     for (const Event& e : events) {
       const CurveTest& test = data_.tests[e.test];
+      if (!e.holds) {
+        add_discontinuity(test.type, e.z, e.note, e.s);
+        continue;
+      }
       add_special(test.type, e.z, e.data, e.bracket, e.converged, e.note, e.s);
       if (test.terminal) {
         return finish(std::string(to_string(test.type)) + " reached: the curve ends here", true, false);
@@ -210,60 +246,48 @@ class Follower {
     return true;
   }
 
+  /// Locates test i's event in the step: on its test function's sign change (Illinois), or on
+  /// its count (bisection), then checks the defining condition at the located point.
   Event locate(std::size_t i, const Vec& dir, double h, double f0, double f1) {
+    const bool sign_changed = (f0 > 0) != (f1 > 0) || f0 == 0.0 || f1 == 0.0;
+    if (!data_.tests[i].counted) {
+      return locate_zero(i, dir, h, f0, f1);
+    }
+    // A counted test: its proxy (the real part nearest the axis) may jump where the nearest
+    // eigenvalue changes, so a sign change of it may not be the crossing; the count changes
+    // exactly there.
+    if (sign_changed) {
+      Event e = locate_zero(i, dir, h, f0, f1);
+      if (e.holds) return e;
+    }
+    return locate_count(i, dir, h);
+  }
+
+  /// The point on the plane through z_ + s·dir and test i's data there, or nullopt.
+  std::optional<std::pair<Vec, CurvePointData>> point_at(std::size_t i, const Vec& dir, double s) const {
+    Vec z = z_ + s * dir;
+    const Vec zp = z;
+    if (!correct_on_plane(P_, z, dir, zp, s_)) return std::nullopt;
+    CurvePointData d = P_.evaluate(z);
+    if (i >= d.tests.size() || d.tests[i].type != data_.tests[i].type) return std::nullopt;
+    return std::pair{std::move(z), std::move(d)};
+  }
+
+  /// Illinois on test i's value; the located point must be a zero (not a pole or jump) and, for
+  /// counted tests, meet the spectral condition.
+  Event locate_zero(std::size_t i, const Vec& dir, double h, double f0, double f1) {
     Event e;
     e.test = i;
     Vec z_last = z_;
     CurvePointData d_last;
     auto at = [&](double s) -> std::optional<double> {
-      Vec z = z_ + s * dir;
-      const Vec zp = z;
-      if (!correct_on_plane(P_, z, dir, zp, s_)) return std::nullopt;
-      CurvePointData d = P_.evaluate(z);
-      if (i >= d.tests.size()) return std::nullopt;
-      z_last = z;
-      d_last = d;
-      return d.tests[i].value;
+      auto p = point_at(i, dir, s);
+      if (!p) return std::nullopt;
+      z_last = std::move(p->first);
+      d_last = std::move(p->second);
+      return d_last.tests[i].value;
     };
     const double tol = s_.locate_tolerance * scale_of(z_);
-    if ((f0 > 0) == (f1 > 0) && f0 != 0.0 && f1 != 0.0) {
-      // A count changed but its proxy did not change sign: the eigenvalue nearest the axis is not
-      // the one that crossed (a second pair, closer to the axis, was there first). The count itself
-      // changes exactly at the crossing: bisect on it.
-      const int c0 = data_.tests[i].count;
-      double lo = 0.0, hi = h;
-      Vec z_hi;
-      CurvePointData d_hi;
-      int iterations = 0;
-      bool ok = true;
-      while (hi - lo > tol && iterations++ < 4 * s_.max_locate_iterations) {
-        const double mid = 0.5 * (lo + hi);
-        if (!at(mid)) {
-          ok = false;
-          break;
-        }
-        if (d_last.tests[i].count == c0) {
-          lo = mid;
-        } else {
-          hi = mid;
-          z_hi = z_last;
-          d_hi = d_last;
-        }
-      }
-      e.s = hi;
-      if (z_hi.size() == 0) {
-        at(hi);
-        z_hi = z_last;
-        d_hi = d_last;
-      }
-      e.z = z_hi;
-      e.data = d_hi.tests.empty() ? P_.evaluate(z_hi) : d_hi;
-      e.bracket = {arclength_ + lo, arclength_ + hi};
-      e.converged = ok && hi - lo <= tol;
-      e.note = e.converged ? "located by bisection on the eigenvalue count (its nearest-to-axis proxy did not change sign)"
-                           : "count changed without a sign change of its test function: bisection on the count did not converge";
-      return e;
-    }
     const IllinoisResult r = illinois(at, h, f0, f1, tol, s_.max_locate_iterations);
     e.s = r.s;
     at(r.s);
@@ -272,6 +296,56 @@ class Follower {
     e.bracket = {arclength_ + r.lo, arclength_ + r.hi};
     e.converged = r.converged;
     if (!r.converged) e.note = "location did not converge: best guess";
+    const PointType type = data_.tests[i].type;
+    std::string why;
+    e.holds = data_.tests[i].counted ? axis_holds(e.data, i, s_.axis_fraction, why)
+                                     : zero_holds(r, type, f0, f1, s_.zero_fraction, why);
+    if (!e.holds) e.note = why;
+    return e;
+  }
+
+  /// Bisection on test i's count, which changes exactly where an eigenvalue crosses the axis
+  /// (or where two collide off it: checked at the located point).
+  Event locate_count(std::size_t i, const Vec& dir, double h) {
+    Event e;
+    e.test = i;
+    const double tol = s_.locate_tolerance * scale_of(z_);
+    const int c0 = data_.tests[i].count;
+    double lo = 0.0, hi = h;
+    std::optional<std::pair<Vec, CurvePointData>> at_hi;
+    int iterations = 0;
+    bool ok = true;
+    while (hi - lo > tol && iterations++ < 4 * s_.max_locate_iterations) {
+      const double mid = 0.5 * (lo + hi);
+      auto p = point_at(i, dir, mid);
+      if (!p) {
+        ok = false;
+        break;
+      }
+      if (p->second.tests[i].count == c0) {
+        lo = mid;
+      } else {
+        hi = mid;
+        at_hi = std::move(p);
+      }
+    }
+    e.s = hi;
+    if (!at_hi) at_hi = point_at(i, dir, hi);
+    if (at_hi) {
+      e.z = at_hi->first;
+      e.data = at_hi->second;
+    } else {
+      ok = false;
+      e.z = z_ + hi * dir;
+      e.data = P_.evaluate(e.z);
+    }
+    e.bracket = {arclength_ + lo, arclength_ + hi};
+    e.converged = ok && hi - lo <= tol;
+    e.note = e.converged ? "located by bisection on the eigenvalue count (its nearest-to-axis proxy did not change sign there)"
+                         : "count changed: bisection on the count did not converge";
+    std::string why;
+    e.holds = axis_holds(e.data, i, s_.axis_fraction, why);
+    if (!e.holds) e.note = why;
     return e;
   }
 
@@ -297,6 +371,15 @@ class Follower {
     sp.located = converged ? Located::converged : Located::guess;
     sp.note = note;
     curve_.special.push_back(std::move(sp));
+  }
+
+  void add_discontinuity(PointType tested, const Vec& z, const std::string& note, double s) {
+    CurveDiscontinuity c;
+    c.tested = tested;
+    std::tie(c.pa, c.pb) = P_.parameters(z);
+    c.arclength = arclength_ + s;
+    c.note = note;
+    curve_.discontinuities.push_back(std::move(c));
   }
 
   void push_end(const Vec& z, const CurvePointData& d, const std::string& note, double s) {
@@ -376,6 +459,14 @@ Curve follow_curve_both_ways(CurveProblem& problem, const Vec& z0, const CurveSe
   }
   std::sort(out.special.begin(), out.special.end(),
             [](const CurveSpecialPoint& a, const CurveSpecialPoint& b) { return a.row < b.row; });
+  for (CurveDiscontinuity c : bwd.discontinuities) {
+    c.arclength = total_bwd - c.arclength;
+    out.discontinuities.push_back(std::move(c));
+  }
+  for (CurveDiscontinuity c : fwd.discontinuities) {
+    c.arclength += total_bwd;
+    out.discontinuities.push_back(std::move(c));
+  }
   return out;
 }
 

@@ -35,6 +35,32 @@ AxisCrossing axis_crossing(const CVec& values, const std::vector<bool>& skip, bo
   return a;
 }
 
+/// ZH defect: the smallest |λ| among eigenvalues outside `skip`, relative to `scale` (a real
+/// eigenvalue at 0; a complex pair with Re = 0 but ω ≠ 0 does not meet it).
+double zero_eigenvalue_defect(const CVec& values, const std::vector<bool>& skip, double scale) {
+  double best = std::numeric_limits<double>::infinity();
+  for (int i = 0; i < values.size(); ++i)
+    if (!skip[i]) best = std::min(best, std::abs(values[i]));
+  return best / scale;
+}
+
+/// HH defect (and ZH on a fold curve): the smallest |Re λ| among complex eigenvalues outside
+/// `skip`, relative to `scale`; +∞ when there is none (a real pair does not meet it).
+double imaginary_pair_defect(const CVec& values, const std::vector<bool>& skip, double scale,
+                             const SpectrumTolerances& tol) {
+  double best = std::numeric_limits<double>::infinity();
+  for (int i = 0; i < values.size(); ++i)
+    if (!skip[i] && std::abs(values[i].imag()) > tol.imag * scale)
+      best = std::min(best, std::abs(values[i].real()));
+  return best / scale;
+}
+
+CurveTest counted_test(PointType type, const AxisCrossing& a, double defect) {
+  CurveTest t{type, a.nearest_real_part, a.n_right, true};
+  t.defect = defect;
+  return t;
+}
+
 int count_right(const CVec& values, const std::vector<bool>& skip, double scale,
                 const SpectrumTolerances& tol) {
   int k = 0;
@@ -116,9 +142,9 @@ CurvePointData HopfCurveProblem::evaluate(const Vec& z) const {
     d.tests.push_back(CurveTest{PointType::GH, d.l1});
   }
   const AxisCrossing zh = axis_crossing(spec.values, skip, false, spec.scale, tol_);
-  d.tests.push_back(CurveTest{PointType::ZH, zh.nearest_real_part, zh.n_right, true});
+  d.tests.push_back(counted_test(PointType::ZH, zh, zero_eigenvalue_defect(spec.values, skip, spec.scale)));
   const AxisCrossing hh = axis_crossing(spec.values, skip, true, spec.scale, tol_);
-  d.tests.push_back(CurveTest{PointType::HH, hh.nearest_real_part, hh.n_right, true});
+  d.tests.push_back(counted_test(PointType::HH, hh, imaginary_pair_defect(spec.values, skip, spec.scale, tol_)));
   return d;
 }
 
@@ -183,7 +209,7 @@ CurvePointData FoldCurveProblem::evaluate(const Vec& z) const {
   fs_.system().second_derivative(u, p, v, v, Bvv);
   d.tests.push_back(CurveTest{PointType::CP, w.dot(Bvv)});
   const AxisCrossing zh = axis_crossing(spec.values, skip, true, spec.scale, tol_);
-  d.tests.push_back(CurveTest{PointType::ZH, zh.nearest_real_part, zh.n_right, true});
+  d.tests.push_back(counted_test(PointType::ZH, zh, imaginary_pair_defect(spec.values, skip, spec.scale, tol_)));
   return d;
 }
 

@@ -23,6 +23,17 @@ struct CurveSettings {
   double locate_tolerance = 1e-11; ///< arclength bracket width (relative to max(1, |z|∞))
   int max_locate_iterations = 60;
   double min_tangent_cosine = 0.8;
+  /// A sign change located by Illinois is a zero (BT, CP, GH) only if |f| there is at most this
+  /// fraction of max |f| at the step's ends: at a simple zero |f| ≈ |f'|·(bracket width), orders
+  /// of magnitude below, even with the ~1e-5 noise of a finite-difference l1; across a pole (l1 at
+  /// a zero-Hopf point) |f| grows as the bracket shrinks, across a jump it keeps the jump's size.
+  double zero_fraction = 1e-2;
+  /// A located spectral event (ZH, HH) is one only if its defect (CurveTest::defect: the critical
+  /// eigenvalue's distance from the axis, relative to the spectrum's scale) is at most this: a
+  /// located crossing sits at the count's axis (SpectrumTolerances::real = 1e-9) or closer; where
+  /// two eigenvalues off the axis collide, the defect is the collision's |λ|, a fair part of the
+  /// spectrum.
+  double axis_fraction = 1e-6;
 };
 
 /// Observer of a running curve: after each accepted point, and to ask for a clean stop.

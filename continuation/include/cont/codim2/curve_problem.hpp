@@ -2,6 +2,7 @@
 // underdetermined system G(z) = 0 with one more unknown than equations, whose solution set is
 // a curve, plus what the follower needs to report and test along it.
 #pragma once
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -18,6 +19,13 @@ struct CurveTest {
   int count = 0;          ///< a spectral count (unused when counted = false)
   bool counted = false;   ///< fire on a change of count rather than of sign
   bool terminal = false;  ///< the curve ends at this point (BT on a Hopf curve)
+  /// Counted (spectral) tests: how far this point is from the test's defining condition, as a
+  /// fraction of the spectrum's scale (ZH: the smallest |λ| of the non-critical eigenvalues; HH,
+  /// and ZH on a fold curve: the smallest |Re λ| of the non-critical complex ones; +∞ when there
+  /// is none). A count also changes where two eigenvalues off the axis collide (a real pair
+  /// turning complex): a located point is that point only when this is small. NaN: judge by
+  /// |value| instead.
+  double defect = std::nan("");
 };
 
 /// What is known at one point of the curve besides z: filled by the problem.
