@@ -36,6 +36,8 @@ BranchStart start_from_guess(const EquilibriumProblem& prob, const Vec& u_guess,
     throw StartError(fmt::format("start: Newton did not converge at p = {:.10g} ({}; |f| = {:.3g})",
                                  y[n], r.reason, r.residual));
   const Mat J = prob.state_jacobian(y);
+  if (!J.allFinite())
+    throw StartError(fmt::format("start: {} at p = {:.10g}", non_finite_entry("the Jacobian", J), y[n]));
   Eigen::PartialPivLU<Mat> lu(J);
   const double rcond = lu.rcond();
   if (!(rcond > 1e-13))
@@ -96,8 +98,6 @@ EquilibriumContinuer::Tests EquilibriumContinuer::tests_at(const Vec& y, const V
   out.lp = t[prob_.n()];
   out.bp_sign = s_.detect.BP ? branch_determinant_sign(prob_, y, t) : 1;
   out.n_unstable = count_unstable(spec, s_.stability_tolerance);
-  out.n_unstable_complex =
-      count_unstable_complex(spec, s_.stability_tolerance, s_.hopf_omega_tolerance);
   return out;
 }
 
@@ -116,7 +116,8 @@ void EquilibriumContinuer::add_special(PointType type, const StepPoint& at,
   sp.note = note;
   const Mat J = prob_.state_jacobian(at.y);
   if (type == PointType::HB && hopf_lambda) {
-    // The critical pair: the eigenvalue (Im > 0) nearest the tracked one.
+    // The critical pair (classified as a Hopf pair by locate_hopf): the eigenvalue (Im > 0)
+    // nearest the tracked one.
     int best = -1;
     double dmin = std::numeric_limits<double>::infinity();
     for (int i = 0; i < spec.values.size(); ++i) {
@@ -124,8 +125,7 @@ void EquilibriumContinuer::add_special(PointType type, const StepPoint& at,
       const double d = std::abs(spec.values[i] - *hopf_lambda);
       if (d < dmin) dmin = d, best = i;
     }
-    if (best < 0 || spec.values[best].imag() <= s_.hopf_omega_tolerance * spec.scale)
-      return;  // the crossing pair is real here: a neutral saddle, not a Hopf point
+    if (best < 0) return;
     sp.omega = spec.values[best].imag();
     sp.critical_vectors = refine_eigenvector(J, Complex(0.0, sp.omega), spec.vectors.col(best));
   } else if (type == PointType::LP) {
@@ -146,10 +146,69 @@ void EquilibriumContinuer::add_special(PointType type, const StepPoint& at,
   (void)n;
 }
 
+bool EquilibriumContinuer::satisfies_condition(double tau, double tau0, double tau1,
+                                               double floor) const {
+  return std::abs(tau) <= s_.located_test_fraction * std::max(std::abs(tau0), std::abs(tau1)) + floor;
+}
+
+std::optional<EquilibriumContinuer::HopfFound> EquilibriumContinuer::locate_hopf(
+    const StepPoint& p0, const StepPoint& p1, const PairCrossing& c, double threshold) {
+  PairTracker track(c.za, c.zb);
+  double tau0 = c.sum0, tau1 = c.sum1;
+  // An end within the stability tolerance of the axis counts as stable: if a step landed on the
+  // crossing, that end is the Hopf point.
+  if ((tau0 > 0) == (tau1 > 0)) {
+    if (std::abs(tau0) <= threshold) tau0 = 0.0;
+    else if (std::abs(tau1) <= threshold) tau1 = 0.0;
+  }
+  if (!(tau0 == 0.0 || tau1 == 0.0 || (tau0 > 0) != (tau1 > 0))) return std::nullopt;
+  const LocateResult r = locate_zero(prob_, s_, p0, p1, tau0, tau1, [&](const StepPoint& q) {
+    return track(compute_spectrum(prob_.state_jacobian(q.y)).values);
+  });
+  // Classify at the located point: the pair nearest the tracked one, complex (Hopf) or real
+  // (neutral saddle), judged against its own round-off.
+  const Mat J = prob_.state_jacobian(r.point.y);
+  const Spectrum spec = compute_spectrum(J, true);
+  PairTracker at(track.a(), track.b());
+  const double tau = at(spec.values);
+  const double eig_round_off = std::numeric_limits<double>::epsilon() * spec.norm;
+  if (!satisfies_condition(tau, c.sum0, c.sum1, threshold)) {
+    branch_.warnings.push_back(fmt::format(
+        "near p = {:.10g} a pair of eigenvalues changed sides of the imaginary axis without "
+        "crossing it (mean real part {:.3g} at the located point): no Hopf point reported",
+        r.point.y[prob_.n()], tau));
+    return std::nullopt;
+  }
+  const int i = at.index();
+  const Complex lambda = spec.values[i];
+  if (lambda.imag() <= 0.0) return std::nullopt;  // a real pair ±μ: a neutral saddle
+  const double kappa = eigenvalue_condition(J, lambda, spec.vectors.col(i));
+  if (!(lambda.imag() > s_.hopf_omega_accuracy_factor * kappa * eig_round_off))
+    return std::nullopt;  // ω is round-off: the pair is real (neutral saddle or BT)
+  return HopfFound{r, lambda};
+}
+
+bool EquilibriumContinuer::hides_double_crossing(const Spectrum& spec1, const EigenMatch& match,
+                                                 double h) const {
+  const CVec& v0 = spec_.values;
+  if (prev_values_.size() != v0.size() || !(prev_step_ > 0.0)) return false;
+  const double thr = s_.stability_tolerance * std::max(spec_.scale, spec1.scale);
+  for (int i = 0; i < v0.size(); ++i) {
+    if (v0[i].imag() < 0.0) continue;  // one of each conjugate pair
+    const double a = prev_values_[i].real(), b = v0[i].real();
+    const double c = spec1.values[match.to[i]].real();
+    // Real parts at round-off level (neutral modes) and crossings already seen are not this test.
+    if (std::abs(a) <= thr || std::abs(b) <= thr || std::abs(c) <= thr) continue;
+    if ((a > 0) != (b > 0) || (b > 0) != (c > 0)) continue;
+    if (extremum_near_axis(-prev_step_, a, b, h, c)) return true;
+  }
+  return false;
+}
+
 bool EquilibriumContinuer::handle_events(const StepPoint& p0, const Tests& t0,
                                          const Spectrum& spec0, const StepPoint& p1,
                                          const Tests& t1, const Spectrum& spec1,
-                                         bool& leaves_bounds) {
+                                         const EigenMatch& match, bool& leaves_bounds) {
   const int n = prob_.n();
   const bool at_min_step = ds_ <= 2.0 * s_.ds_min;
   struct Found {
@@ -160,52 +219,61 @@ bool EquilibriumContinuer::handle_events(const StepPoint& p0, const Tests& t0,
   };
   std::vector<Found> found;
 
-  const int dcomplex = t1.n_unstable_complex - t0.n_unstable_complex;
-  if (s_.detect.HB && std::abs(dcomplex) > 2 && !at_min_step) return false;  // two pairs: split
-  if (s_.detect.HB && dcomplex != 0) {
-    const double floor = s_.hopf_omega_tolerance * std::max(spec0.scale, spec1.scale);
-    const double re_thr = s_.stability_tolerance * std::max(spec0.scale, spec1.scale);
-    std::optional<Complex> z0 = crossing_eigenvalue(spec0, spec1, floor, re_thr);
-    if (!z0) {  // no matched crossing: follow the complex eigenvalue nearest the axis
-      double best = std::numeric_limits<double>::infinity();
-      for (const Complex& z : spec0.values)
-        if (z.imag() > floor && std::abs(z.real()) < best) best = std::abs(z.real()), z0 = z;
+  const bool lp_change = s_.detect.LP && (t0.lp > 0) != (t1.lp > 0);
+  const bool bp_change = s_.detect.BP && t0.bp_sign != t1.bp_sign;
+  if (s_.detect.HB) {
+    const double thr = s_.stability_tolerance * std::max(spec0.scale, spec1.scale);
+    // Every pair whose mean real part changes sides; a saddle that stays a saddle is a neutral
+    // saddle, never a Hopf point.
+    std::vector<PairCrossing> crossings = pair_crossings(spec0.values, spec1.values, match, thr);
+    // Parity check of the tracking: the raw sign changes of the pair sums must flip the sign of
+    // the bialternate product as often as it flips; otherwise eigenvalues were mismatched.
+    const std::size_t raw = pair_crossings(spec0.values, spec1.values, match, 0.0).size();
+    const int h0 = bialternate_sign(spec0.values, 0.0), h1 = bialternate_sign(spec1.values, 0.0);
+    const bool parity_ok = h0 == 0 || h1 == 0 || ((h0 != h1) == (raw % 2 == 1));
+    std::erase_if(crossings, [](const PairCrossing& c) { return c.saddle_throughout; });
+    const bool ambiguous = std::any_of(crossings.begin(), crossings.end(),
+                                       [](const PairCrossing& c) { return c.ambiguous; });
+    if (!at_min_step && (!parity_ok || ambiguous || crossings.size() > 1)) return false;
+    // A pair's worth of stability changed with no pair crossing and no fold or branch point:
+    // the step is too long to match eigenvalues across it.
+    if (!at_min_step && crossings.empty() && std::abs(t1.n_unstable - t0.n_unstable) >= 2 &&
+        !lp_change && !bp_change)
+      return false;
+    if (!at_min_step && crossings.empty() && guard_halvings_ < s_.extremum_guard_halvings &&
+        hides_double_crossing(spec1, match, (p1.y - p0.y).norm())) {
+      ++guard_halvings_;
+      return false;
     }
-    if (z0) {
-      HopfTracker track(*z0);
-      double tau0 = z0->real();
-      double tau1 = HopfTracker(*z0)(spec1);
-      // A point within the stability tolerance of the axis is counted stable: if a step landed
-      // on the crossing, that point is the Hopf point.
-      const double thr = s_.stability_tolerance * std::max(spec0.scale, spec1.scale);
-      if ((tau0 > 0) == (tau1 > 0)) {
-        if (std::abs(tau0) <= thr) tau0 = 0.0;
-        else if (std::abs(tau1) <= thr) tau1 = 0.0;
-      }
-      if (tau0 == 0.0 || tau1 == 0.0 || (tau0 > 0) != (tau1 > 0)) {
-        LocateResult r = locate_zero(prob_, s_, p0, p1, tau0, tau1, [&](const StepPoint& q) {
-          return track(compute_spectrum(prob_.state_jacobian(q.y)));
-        });
-        found.push_back({PointType::HB, r, "", track.current()});
-      }
-    }
-    // The count of unstable complex eigenvalues changed but no tracked eigenvalue changed sign:
-    // the step was too long to match eigenvalues across it (two pairs close together, as the
-    // HGW's torsion and bending pairs at βη = 2). A shorter step resolves it.
-    if (found.empty() && !at_min_step) return false;
+    for (const PairCrossing& c : crossings)
+      if (auto h = locate_hopf(p0, p1, c, thr))
+        found.push_back({PointType::HB, h->where, "", h->lambda});
   }
-  if (s_.detect.LP && (t0.lp > 0) != (t1.lp > 0)) {
+  auto unmet = [&](PointType type, double p, double tau) {
+    branch_.warnings.push_back(fmt::format(
+        "near p = {:.10g} the {} test function changed sign without vanishing ({:.3g} at the "
+        "located point): a jump, not reported as a {}",
+        p, to_string(type), tau, to_string(type)));
+  };
+  if (lp_change) {
     LocateResult r = locate_zero(prob_, s_, p0, p1, t0.lp, t1.lp,
                                  [&](const StepPoint& q) { return q.t[n]; });
-    found.push_back({PointType::LP, r, "", std::nullopt});
+    if (satisfies_condition(r.point.t[n], t0.lp, t1.lp, 0.0))
+      found.push_back({PointType::LP, r, "", std::nullopt});
+    else
+      unmet(PointType::LP, r.point.y[n], r.point.t[n]);
   }
-  if (s_.detect.BP && t0.bp_sign != t1.bp_sign) {
+  if (bp_change) {
     BranchPointTest psi(prob_, p1.y, p1.t);
     const double f0 = psi(p0.y, p0.t), f1 = psi(p1.y, p1.t);
     if ((f0 > 0) != (f1 > 0)) {
       LocateResult r = locate_zero(prob_, s_, p0, p1, f0, f1,
                                    [&](const StepPoint& q) { return psi(q.y, q.t); });
-      found.push_back({PointType::BP, r, "", std::nullopt});
+      const double f = psi(r.point.y, r.point.t);
+      if (satisfies_condition(f, f0, f1, 0.0))
+        found.push_back({PointType::BP, r, "", std::nullopt});
+      else
+        unmet(PointType::BP, r.point.y[n], f);
     }
   }
   for (double v : s_.at) {
@@ -301,22 +369,33 @@ bool EquilibriumContinuer::advance() {
     bool leaves = false;
     const StepPoint p0{.y = y_, .t = t_, .s = 0.0, .iterations = 0};
     bool accepted = true;
+    EigenMatch match;
+    {
+      ScopedTimer timer(tm.tests);
+      match = match_eigenvalues(spec_.values, spec1.values, s_.eigen_match_margin);
+    }
     if (!skip_events_) {
       ScopedTimer timer(tm.locate);
-      accepted = handle_events(p0, tests_, spec_, *cand, t1, spec1, leaves);
+      accepted = handle_events(p0, tests_, spec_, *cand, t1, spec1, match, leaves);
     }
     if (!accepted) {
       ds_ *= 0.5;
       continue;
     }
     skip_events_ = false;
+    guard_halvings_ = 0;
     if (leaves) {
       finished_ = true;  // the EP at the bound was added by handle_events
       return false;
     }
-    arclength_ += (cand->y - y_).norm();
+    const double h = (cand->y - y_).norm();
+    arclength_ += h;
     pt.arclength = arclength_;
     branch_.points.push_back(std::move(pt));
+    // The guard's third point: this point's eigenvalues in the order of the candidate's.
+    prev_values_.resize(spec_.values.size());
+    for (int i = 0; i < spec_.values.size(); ++i) prev_values_[match.to[i]] = spec_.values[i];
+    prev_step_ = h;
     y_ = cand->y;
     t_ = cand->t;
     tests_ = t1;

@@ -1,5 +1,7 @@
 #include "cont/equilibrium_problem.hpp"
 
+#include <fmt/format.h>
+
 #include <Eigen/LU>
 #include <cmath>
 
@@ -44,6 +46,14 @@ bool finite(const Vec& v) { return v.allFinite(); }
 double scale_of(const Vec& y) { return std::max(1.0, y.lpNorm<Eigen::Infinity>()); }
 }  // namespace
 
+std::string non_finite_entry(const std::string& what, const Mat& M) {
+  for (int j = 0; j < M.cols(); ++j)
+    for (int i = 0; i < M.rows(); ++i)
+      if (!std::isfinite(M(i, j)))
+        return fmt::format("{} is not finite (entry ({}, {}) = {})", what, i + 1, j + 1, M(i, j));
+  return what + " is finite";
+}
+
 NewtonResult newton_at_fixed_parameter(const EquilibriumProblem& prob, Vec& y, const Settings& s) {
   NewtonResult r;
   const int n = prob.n();
@@ -55,6 +65,10 @@ NewtonResult newton_at_fixed_parameter(const EquilibriumProblem& prob, Vec& y, c
       return r;
     }
     const Mat J = prob.state_jacobian(y);
+    if (!J.allFinite()) {
+      r.reason = non_finite_entry("the Jacobian", J);
+      return r;
+    }
     Eigen::PartialPivLU<Mat> lu(J);
     const Vec du = lu.solve(-F);
     if (!finite(du)) {
@@ -88,6 +102,10 @@ NewtonResult correct_on_plane(const EquilibriumProblem& prob, Vec& y, const Vec&
       return r;
     }
     prob.extended_jacobian(y, Fy);
+    if (!Fy.allFinite()) {
+      r.reason = non_finite_entry("the Jacobian [f_u f_p]", Fy);
+      return r;
+    }
     A.topRows(n) = Fy;
     A.row(n) = plane.transpose();
     G.head(n) = F;

@@ -3,6 +3,7 @@
 #include <Eigen/Eigenvalues>
 #include <Eigen/LU>
 #include <algorithm>
+#include <limits>
 #include <numeric>
 
 namespace cont {
@@ -28,6 +29,7 @@ Spectrum compute_spectrum(const Mat& A, bool with_vectors) {
     for (int i = 0; i < n; ++i) s.vectors.col(i) = V.col(order[i]);
   }
   s.scale = std::max(1.0, s.values.cwiseAbs().maxCoeff());
+  s.norm = A.norm();
   return s;
 }
 
@@ -37,11 +39,15 @@ int count_unstable(const Spectrum& s, double tol) {
   return k;
 }
 
-int count_unstable_complex(const Spectrum& s, double tol, double omega_tol) {
-  int k = 0;
-  for (const Complex& z : s.values)
-    k += z.real() > tol * s.scale && std::abs(z.imag()) > omega_tol * s.scale;
-  return k;
+double eigenvalue_condition(const Mat& A, Complex lambda, const CVec& q) {
+  const Mat At = A.transpose();
+  // For real A the left eigenvector p (p*A = λp*) satisfies Aᵀp̄ = λp̄: p̄ is a right
+  // eigenvector of Aᵀ for the same λ, and p*q = p̄ᵀq.
+  const CVec pbar = refine_eigenvector(At, lambda, CVec::Ones(A.rows()));
+  const Complex pq = pbar.transpose() * q;  // p*q with p = conj(pbar)
+  const double denom = std::abs(pq);
+  if (!(denom > 0.0)) return std::numeric_limits<double>::infinity();
+  return pbar.norm() * q.norm() / denom;
 }
 
 CVec refine_eigenvector(const Mat& A, Complex lambda, const CVec& start) {

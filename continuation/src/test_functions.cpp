@@ -50,38 +50,4 @@ double BranchPointTest::operator()(const Vec& y, const Vec& t) const {
   return sol[m];
 }
 
-double HopfTracker::operator()(const Spectrum& s) {
-  double best = std::numeric_limits<double>::infinity();
-  Complex pick = lambda_;
-  for (const Complex& z : s.values) {
-    if (z.imag() <= 0.0) continue;
-    const double d = std::abs(z - lambda_);
-    if (d < best) best = d, pick = z;
-  }
-  lambda_ = pick;
-  return pick.real();
-}
-
-std::optional<Complex> crossing_eigenvalue(const Spectrum& before, const Spectrum& after,
-                                           double omega_floor, double re_threshold) {
-  std::optional<Complex> found;
-  double best_re = std::numeric_limits<double>::infinity();
-  for (const Complex& z1 : after.values) {
-    if (z1.imag() <= omega_floor) continue;
-    double dmin = std::numeric_limits<double>::infinity();
-    Complex z0{};
-    for (const Complex& z : before.values) {
-      if (z.imag() <= 0.0) continue;
-      const double d = std::abs(z - z1);
-      if (d < dmin) dmin = d, z0 = z;
-    }
-    if (!std::isfinite(dmin)) continue;
-    if ((z0.real() > re_threshold) != (z1.real() > re_threshold) && std::abs(z1.real()) < best_re) {
-      best_re = std::abs(z1.real());
-      found = z0;
-    }
-  }
-  return found;
-}
-
 }  // namespace cont

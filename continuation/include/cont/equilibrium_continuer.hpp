@@ -8,6 +8,7 @@
 #include <functional>
 #include <optional>
 
+#include "cont/eigen_tracking.hpp"
 #include "cont/equilibrium_problem.hpp"
 #include "cont/point.hpp"
 #include "cont/spectrum.hpp"
@@ -54,8 +55,9 @@ class EquilibriumContinuer {
     double lp = 0.0;   ///< dp/ds
     int bp_sign = 1;   ///< sign of det [f_y; tᵀ]
     int n_unstable = 0;
-    int n_unstable_complex = 0;
   };
+  /// What the Hopf test found in a step.
+  enum class HopfVerdict { none, located, split };
   Point make_point(const Vec& y, const Vec& t, int iterations, bool with_vectors,
                    Spectrum* spectrum_out = nullptr) const;
   Tests tests_at(const Vec& y, const Vec& t, const Spectrum& spec) const;
@@ -63,7 +65,20 @@ class EquilibriumContinuer {
   /// must be retried with a smaller step (ambiguous crossing).
   bool handle_events(const StepPoint& p0, const Tests& t0, const Spectrum& spec0,
                      const StepPoint& p1, const Tests& t1, const Spectrum& spec1,
-                     bool& leaves_bounds);
+                     const EigenMatch& match, bool& leaves_bounds);
+  /// True when a tracked real part is predicted to come near the axis and back inside the step
+  /// (three-point quadratic through the previous point, the current one and the candidate).
+  bool hides_double_crossing(const Spectrum& spec1, const EigenMatch& match, double h) const;
+  /// A located zero of a test function that does not vanish there (a jump, a pole) is no point.
+  bool satisfies_condition(double tau, double tau0, double tau1, double floor) const;
+  /// Locates the zero of a crossing pair's mean real part in the step; nullopt when there is no
+  /// zero there or the pair is not a Hopf pair at it (a neutral saddle).
+  struct HopfFound {
+    LocateResult where;
+    Complex lambda;
+  };
+  std::optional<HopfFound> locate_hopf(const StepPoint& p0, const StepPoint& p1,
+                                       const PairCrossing& c, double threshold);
   void add_special(PointType type, const StepPoint& at, const Interval& bracket, bool converged,
                    const std::string& note, std::optional<Complex> hopf_lambda = std::nullopt);
   void add_end(const std::string& note);
@@ -76,6 +91,11 @@ class EquilibriumContinuer {
   Vec y_, t_;
   Tests tests_;
   Spectrum spec_;
+  /// The previous point's eigenvalues, ordered like spec_.values (matched along the last step),
+  /// and that step's arclength: the third point of the interior-extremum guard.
+  CVec prev_values_;
+  double prev_step_ = 0.0;
+  int guard_halvings_ = 0;   ///< halvings by the guard in the current step
   double ds_;
   double arclength_ = 0.0;
   bool skip_events_ = false;

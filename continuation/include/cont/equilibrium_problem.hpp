@@ -48,6 +48,10 @@ struct NewtonResult {
   std::string reason;      ///< why it failed, when it did
 };
 
+/// "WHAT is not finite (entry (i, j) = nan)" for the first NaN or infinite entry of M (1-based:
+/// row = equation, column = state, or the free parameter in column n + 1).
+std::string non_finite_entry(const std::string& what, const Mat& M);
+
 /// Newton at fixed parameter: solves f(u, p) = 0 for u (y[n] fixed). Used to correct the start.
 NewtonResult newton_at_fixed_parameter(const EquilibriumProblem& prob, Vec& y, const Settings& s);
 

@@ -73,6 +73,9 @@ struct Branch {
   std::vector<SpecialPoint> special;
   bool complete = true;            ///< false: the run stopped early (see stop_reason)
   std::string stop_reason;
+  /// What the run noticed and did not report as a point (a test function that jumped without
+  /// vanishing, a crossing it could not resolve), one sentence each.
+  std::vector<std::string> warnings;
   Timings timings;
 
   std::vector<const SpecialPoint*> special_points(PointType type) const;

@@ -28,9 +28,24 @@ struct Settings {
   int max_locate_iterations = 80;  ///< [ITMX]
   /// An eigenvalue counts as unstable when Re λ > stability_tolerance·max(1, max|λ|).
   double stability_tolerance = 1e-11;
-  /// A crossing pair is a Hopf pair (not a real pair: neutral saddle / BT) when Im λ exceeds
-  /// hopf_omega_tolerance·max(1, max|λ|).
-  double hopf_omega_tolerance = 1e-7;
+  /// A located critical pair is a Hopf pair (±iω), not a real pair (a neutral saddle ±μ), when
+  /// ω exceeds this many times the pair's own round-off κ·ε·‖A‖_F (κ = |p||q|/|p*q| the condition
+  /// of the eigenvalue): the QR algorithm perturbs eigenvalues by a modest multiple of κ·ε·‖A‖, so
+  /// 1e3 of it is clear of noise yet far below any physical frequency (not a fraction of max|λ|,
+  /// which a fast stable mode makes huge).
+  double hopf_omega_accuracy_factor = 1e3;
+  /// An eigenvalue's match across a step is ambiguous when another eigenvalue on the other side
+  /// of the imaginary axis lies within this factor of the matched distance: nearest-neighbour
+  /// matching is trusted only where the nearest is clearly nearest.
+  double eigen_match_margin = 2.0;
+  /// The interior-extremum guard (a tracked real part predicted to come near the axis and back
+  /// inside one step) halves a step at most this many times: each halving cuts the three-point
+  /// quadratic model's error about 8x, so after 6 (2.6e5x) its prediction stands.
+  int extremum_guard_halvings = 6;
+  /// A located point must satisfy its defining condition: the test function there is at most
+  /// this fraction of its larger value at the step's ends. A smooth zero bracketed to
+  /// locate_tolerance leaves ~1e-9 of it; a jump or a pole (no zero at all) leaves O(1).
+  double located_test_fraction = 1e-6;
   std::vector<double> at;   ///< user points (UZ) at these parameter values [UZR]
   Detect detect;
   bool switch_at_bp = true; ///< follow the branches emanating from every BP [ISW]

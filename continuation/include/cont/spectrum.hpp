@@ -9,6 +9,7 @@ struct Spectrum {
   CVec values;
   CMat vectors;  ///< columns match `values`; empty unless requested
   double scale = 1.0;  ///< max(1, max|λ|): the reference for "numerically zero"
+  double norm = 0.0;   ///< ‖A‖_F: ε·norm is the eigenvalues' round-off (times their condition)
 };
 
 /// Eigen-decomposition of A (dense, real nonsymmetric: Hessenberg QR).
@@ -16,10 +17,12 @@ Spectrum compute_spectrum(const Mat& A, bool with_vectors = false);
 
 /// Number of eigenvalues with Re λ > tol·scale.
 int count_unstable(const Spectrum& s, double tol);
-/// Number of eigenvalues with Re λ > tol·scale and |Im λ| > omega_tol·scale (complex ones, both of each pair).
-int count_unstable_complex(const Spectrum& s, double tol, double omega_tol);
 
 /// Null vector of (A − λI) by inverse iteration from a start vector: Aq = λq, |q| = 1.
 CVec refine_eigenvector(const Mat& A, Complex lambda, const CVec& start);
+
+/// Condition number κ = |p||q|/|p*q| of a simple eigenvalue λ with right eigenvector q (left
+/// eigenvector p by inverse iteration on Aᵀ): the eigenvalue's error is about κ·ε·‖A‖.
+double eigenvalue_condition(const Mat& A, Complex lambda, const CVec& q);
 
 }  // namespace cont

@@ -5,12 +5,9 @@
 //     singular exactly at a branch point (Govaerts, "Numerical Methods for Bifurcations of
 //     Dynamical Equilibria", SIAM 2000, §3.2); smooth, with a simple zero — unlike det A, whose
 //     size can overflow for large n — so the secant location converges superlinearly.
-// HB: the real part of the tracked complex eigenvalue that crossed the imaginary axis. Detection
-//     itself is by the change in the number of unstable complex eigenvalues, never by following
-//     only the eigenvalue nearest the axis (weakly damped modes there would hide a crossing).
+// HB: the mean real part of a tracked pair of eigenvalues (cont/eigen_tracking.hpp): zero at
+//     Hopf points and neutral saddles, continuous where the pair turns from real to complex.
 #pragma once
-#include <optional>
-
 #include "cont/equilibrium_problem.hpp"
 #include "cont/spectrum.hpp"
 
@@ -30,23 +27,5 @@ class BranchPointTest {
   const EquilibriumProblem& prob_;
   Vec b_, c_;
 };
-
-/// Real part of the eigenvalue nearest (in the complex plane) to a tracked one; updates the track.
-class HopfTracker {
- public:
-  explicit HopfTracker(Complex lambda) : lambda_(lambda) {}
-  double operator()(const Spectrum& s);
-  Complex current() const { return lambda_; }
-
- private:
-  Complex lambda_;
-};
-
-/// The eigenvalue (Im > omega_floor) that crossed the imaginary axis between two spectra,
-/// matched by nearest neighbour; an eigenvalue counts as unstable when Re λ > re_threshold (the
-/// stability tolerance), so neutral modes whose real part is round-off never "cross". nullopt
-/// when no such crossing is found.
-std::optional<Complex> crossing_eigenvalue(const Spectrum& before, const Spectrum& after,
-                                           double omega_floor, double re_threshold);
 
 }  // namespace cont
