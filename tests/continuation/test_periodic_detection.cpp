@@ -198,3 +198,28 @@ TEST_CASE("a cycle family ending at a saddle loop stops at mu = 0 as a homoclini
   }
   for (const auto& sp : br.special) CHECK((sp.type == PointType::EP || sp.type == PointType::UZ));
 }
+
+TEST_CASE("where the multipliers are not trusted stability is unknown and the skipped crossing is a warning") {
+  // The branch point at p = 1 of the transverse mode, with a trust limit no computation meets
+  // (0: the trivial multiplier is never exactly 1): every point's stability is unknown, the
+  // crossing is not reported as a BP, and the branch's warning says both.
+  auto sys = wrap(CycleWithTransverseModes{{1.0}, {1.0}});
+  Vec params(1);
+  params << 0.0;
+  PeriodicSettings ps;
+  ps.p_min = 0.0;
+  ps.p_max = 2.0;
+  ps.multiplier_error_limit = 0.0;
+  PeriodicProblem prob(sys, params, 0, ps.ncol);
+  Labeler labels;
+  PeriodicContinuer run(prob, ps, labels, unit_circle_start(3, ps, 1.0), 1);
+  while (run.advance()) {
+  }
+  const PeriodicBranch br = std::move(run).take_branch();
+  CHECK(br.complete);
+  for (const auto& pt : br.points) CHECK(!pt.stability_known);
+  CHECK(parameters_of(br, PointType::BP).empty());
+  REQUIRE(br.warnings.size() == 1);
+  CHECK(br.warnings[0].find("stability is unknown") != std::string::npos);
+  CHECK(br.warnings[0].find("1 change of the unstable count not located") != std::string::npos);
+}
