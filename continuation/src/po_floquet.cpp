@@ -48,20 +48,58 @@ Pencil collapse(const std::vector<CondensedInterval>& cond, int n) {
   return pen;
 }
 
-/// The factors handed to the periodic QZ, E_g u_{g+1} = A_g u_g: runs of intervals whose
-/// transition matrices Φ_j = −B_j⁻¹A_j are well conditioned multiplied out (E_g = I), every other
-/// interval kept as its own pencil (−A_j, B_j) without an inverse.
+/// Powers of 2 s_i (Parlett & Reinsch balancing of Σ_j |Φ_j − I|, the transitions' coupling) such
+/// that S⁻¹Φ_j S have comparable row and column sizes. One diagonal change of variables at every
+/// mesh point leaves the multipliers exactly unchanged; without it a model whose states have very
+/// different scales (structural displacements and velocities) has transition matrices that look
+/// ill conditioned, and no two intervals could be multiplied out.
+Vec balancing(const std::vector<Mat>& phi, int n) {
+  Mat B = Mat::Zero(n, n);
+  for (const Mat& p : phi) B += (p - Mat::Identity(n, n)).cwiseAbs();
+  Vec scale = Vec::Ones(n);
+  constexpr double kRadix = 2.0;  // exact scaling in binary floating point
+  constexpr int kMaxPasses = 100;  // converges in a few passes; a guard, not a tolerance
+  for (int pass = 0; pass < kMaxPasses; ++pass) {
+    bool done = true;
+    for (int i = 0; i < n; ++i) {
+      const double c = B.col(i).cwiseAbs().sum() - std::abs(B(i, i));
+      const double r = B.row(i).cwiseAbs().sum() - std::abs(B(i, i));
+      if (c == 0.0 || r == 0.0) continue;
+      double f = 1.0, cs = c;
+      while (cs < r / kRadix) f *= kRadix, cs *= kRadix * kRadix;
+      while (cs > r * kRadix) f /= kRadix, cs /= kRadix * kRadix;
+      // LAPACK's and Parlett–Reinsch's test: rescale only for a 5 % decrease of the norm.
+      if ((c * f + r / f) < 0.95 * (c + r)) {
+        done = false;
+        scale[i] *= f;
+        B.row(i) /= f;
+        B.col(i) *= f;
+      }
+    }
+    if (done) break;
+  }
+  return scale;
+}
+
+/// The factors handed to the periodic QZ, E_g u_{g+1} = A_g u_g in balanced variables: runs of
+/// intervals whose transition matrices Φ_j = −B_j⁻¹A_j are well conditioned multiplied out
+/// (E_g = I), every other interval kept as its own pencil (−A_j, B_j) without an inverse.
 void grouped_chain(const std::vector<CondensedInterval>& cond, int n, const FloquetSettings& s,
                    std::vector<Mat>& A, std::vector<Mat>& E) {
   const int N = static_cast<int>(cond.size());
+  std::vector<Mat> phi(N);
+  for (int j = 0; j < N; ++j) phi[j] = -Eigen::PartialPivLU<Mat>(cond[j].B).solve(cond[j].A);
+  const Vec S = balancing(phi, n);
+  const Vec S_inv = S.cwiseInverse();
+  for (Mat& p : phi) p = S_inv.asDiagonal() * p * S.asDiagonal();  // S⁻¹ Φ_j S
   Mat product;
   int run = 0;  // intervals in `product`
   int first = 0;
   double run_phi = 1.0;  // Π κ₂(Φ_j) over the run
   auto flush = [&]() {
-    if (run == 1) {  // a single interval: its own pencil, no inverse formed
-      A.push_back(-cond[first].A);
-      E.push_back(cond[first].B);
+    if (run == 1) {  // a single interval: its own pencil (columns scaled by S), no inverse formed
+      A.push_back(-cond[first].A * S.asDiagonal());
+      E.push_back(cond[first].B * S.asDiagonal());
     } else if (run > 1) {
       A.push_back(product);
       E.push_back(Mat::Identity(n, n));
@@ -70,24 +108,22 @@ void grouped_chain(const std::vector<CondensedInterval>& cond, int n, const Floq
     run_phi = 1.0;
   };
   for (int j = 0; j < N; ++j) {
-    const Eigen::PartialPivLU<Mat> luB(cond[j].B);
-    const Mat phi = -luB.solve(cond[j].A);
     // κ₂(Φ_j) from the eigenvalues of ΦᵀΦ (only whether it is below the bound matters, far
     // from the square-root loss). The product's rounding is a multiplicative perturbation
     // (I + Δ) with ‖Δ‖ ≲ eps·Πκ₂(Φ_j) to first order. Forming Φ_j by the solve costs eps·κ(B_j),
     // no more than the periodic QZ's own backward error in the pencil (−A_j, B_j) does.
-    const Eigen::SelfAdjointEigenSolver<Mat> es(phi.transpose() * phi, Eigen::EigenvaluesOnly);
+    const Eigen::SelfAdjointEigenSolver<Mat> es(phi[j].transpose() * phi[j], Eigen::EigenvaluesOnly);
     const double lo = es.eigenvalues()[0], hi = es.eigenvalues()[n - 1];
     const double k_phi = lo > 0.0 ? std::sqrt(hi / lo) : std::numeric_limits<double>::infinity();
-    if (!phi.allFinite() || !std::isfinite(k_phi) || k_phi > s.group_condition) {
+    if (!phi[j].allFinite() || !std::isfinite(k_phi) || k_phi > s.group_condition) {
       flush();
       first = j, run = 1;
       flush();
       continue;
     }
     if (run > 0 && run_phi * k_phi > s.group_condition) flush();
-    if (run == 0) first = j, product = phi;
-    else product = phi * product;
+    if (run == 0) first = j, product = phi[j];
+    else product = phi[j] * product;
     ++run;
     run_phi *= k_phi;
   }
