@@ -71,6 +71,14 @@ Vec signature(const Orbit& o) {
   s.segment(2 + n, n) = o.U.rowwise().minCoeff();
   return s;
 }
+/// The error figure of a Floquet computation: the distance to 1 of the multiplier nearest it (one is
+/// exactly 1). Not f.trivial_error itself: near a Hopf point a second multiplier is close to 1 and
+/// may be the one flagged trivial, which is then off by that multiplier's own distance from 1.
+double multiplier_error(const FloquetResult& f) {
+  double e = std::numeric_limits<double>::infinity();
+  for (int i = 0; i < f.multipliers.size(); ++i) e = std::min(e, std::abs(f.multipliers[i] - 1.0));
+  return e;
+}
 /// Nearest non-trivial multiplier of `f` to z.
 int nearest(const FloquetResult& f, Complex z) {
   int best = -1;
@@ -222,7 +230,7 @@ int PeriodicContinuer::earlier_segment_through(const Vec& sig) const {
 }
 
 bool PeriodicContinuer::trusted(const FloquetResult& f) const {
-  return f.ok && f.trivial_error <= s_.multiplier_error_limit;
+  return f.ok && multiplier_error(f) <= s_.multiplier_error_limit;
 }
 
 bool PeriodicContinuer::first_step_on_predicted_side(const Candidate& c) const {
@@ -294,7 +302,7 @@ void PeriodicContinuer::note_untrusted(const Candidate& c) {
   const double p = c.orbit.p;
   untrusted_lo_ = untrusted_ == 0 ? p : std::min(untrusted_lo_, p);
   untrusted_hi_ = untrusted_ == 0 ? p : std::max(untrusted_hi_, p);
-  if (c.floquet.ok) untrusted_error_ = std::max(untrusted_error_, c.floquet.trivial_error);
+  if (c.floquet.ok) untrusted_error_ = std::max(untrusted_error_, multiplier_error(c.floquet));
   ++untrusted_;
 }
 
@@ -307,8 +315,8 @@ void PeriodicContinuer::finish(const std::string& reason, bool complete) {
   }
   if (untrusted_ > 0)
     branch_.warnings.push_back(fmt::format(
-        "the Floquet multipliers are inaccurate at {} point{} in p in [{:.10g}, {:.10g}] (the trivial multiplier is "
-        "off by up to {:.3g}, above multiplier_error_limit = {:g}): their stability is unknown (null), and "
+        "the Floquet multipliers are inaccurate at {} point{} in p in [{:.10g}, {:.10g}] (none is within {:.3g} of "
+        "the trivial multiplier 1, above multiplier_error_limit = {:g}): their stability is unknown (null), and "
         "period doublings, tori and branch points of cycles are not detected there ({} change{} of the unstable "
         "count not located); folds of cycles (dp/ds = 0) still are",
         untrusted_, untrusted_ == 1 ? "" : "s", untrusted_lo_, untrusted_hi_, untrusted_error_,
@@ -455,7 +463,7 @@ void PeriodicContinuer::handle_events(const Candidate& c0, const Candidate& c1, 
         if (brackets && !(type == PointType::BP && lpc)) {
           // What |μ| − 1 can be computed to: the Floquet tolerance, or the multipliers' own error
           // (that of the trivial one) if larger.
-          const double accuracy = std::max({ftol, c0.floquet.trivial_error, c1.floquet.trivial_error});
+          const double accuracy = std::max({ftol, multiplier_error(c0.floquet), multiplier_error(c1.floquet)});
           auto [at, br, ok, zero] = locate(tau, f0, f1, accuracy, type);
           // The critical multiplier is the one at the located point (where the last evaluation
           // was, or an end of the step that lay on the circle already).

@@ -194,7 +194,7 @@ TEST_CASE("a cycle family ending at a saddle loop stops at mu = 0 as a homoclini
     CHECK(worst < 1e-6);
     // … and all stable: a point is either reported stable or its stability is unknown.
     if (pt.stability_known) CHECK(pt.stable);
-    else CHECK(pt.floquet.trivial_error > ps.multiplier_error_limit);
+    else CHECK(pt.floquet.trivial_error > ps.multiplier_error_limit);  // (its nearest-to-1 multiplier is off too)
   }
   for (const auto& sp : br.special) CHECK((sp.type == PointType::EP || sp.type == PointType::UZ));
 }
