@@ -155,7 +155,7 @@ TEST_CASE("Illinois gives the test function at the located point so that a pole 
   CHECK(is_zero_at(zero, 0.7, 1e-2));
   CHECK(std::abs(pole.f_s) >= 1e10);
   CHECK_FALSE(is_zero_at(pole, 1.0 / 0.3, 1e-2));
-  CHECK(std::abs(jump.f_s) == doctest::Approx(1.0));
+  CHECK(std::abs(jump.f_s) >= 1.0);  // one side of the jump: −1 or 1 + s
   CHECK_FALSE(is_zero_at(jump, 2.0, 1e-2));
   // The values at the bracket's ends are the unweighted ones, of opposite signs.
   CHECK(zero.f_lo * zero.f_hi <= 0.0);

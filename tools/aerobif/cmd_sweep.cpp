@@ -108,6 +108,15 @@ json curve_json(const cont::Curve& c, const SweepMember& m) {
     sps.push_back(std::move(s));
   }
   j["special"] = std::move(sps);
+  // Test functions that changed sign (or counts that changed) where the point's defining
+  // condition does not hold: a pole, a jump, eigenvalues colliding off the axis. Not points.
+  json dis = json::array();
+  for (const auto& d : c.discontinuities)
+    dis.push_back({{"tested", std::string(cont::to_string(d.tested))},
+                   {"p", {d.pa, d.pb}},
+                   {"arclength", d.arclength},
+                   {"note", d.note}});
+  j["discontinuities"] = std::move(dis);
   return j;
 }
 

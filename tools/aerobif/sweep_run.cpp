@@ -136,6 +136,11 @@ cont::Curve join_halves(cont::Curve fwd, cont::Curve bwd) {
   }
   std::sort(out.special.begin(), out.special.end(),
             [](const cont::CurveSpecialPoint& a, const cont::CurveSpecialPoint& b) { return a.row < b.row; });
+  for (cont::CurveDiscontinuity& d : bwd.discontinuities) {
+    d.arclength = -d.arclength;
+    out.discontinuities.push_back(std::move(d));
+  }
+  for (cont::CurveDiscontinuity& d : fwd.discontinuities) out.discontinuities.push_back(std::move(d));
   return out;
 }
 
@@ -194,6 +199,12 @@ std::string describe_special(const cont::CurveSpecialPoint& sp, const SweepMembe
   if (sp.located == cont::Located::guess) s += " [location not converged]";
   if (!sp.note.empty()) s += " (" + sp.note + ")";
   return s;
+}
+
+/// One line for a test that fired where its defining condition does not hold (not a point).
+std::string describe_discontinuity(const cont::CurveDiscontinuity& d, const SweepMember& m, int curve_id) {
+  return fmt::format("no {} on curve {} near ({}, {}) = ({:.10g}, {:.10g}): {}", cont::to_string(d.tested), curve_id,
+                     m.model.param_names[m.pa], m.model.param_names[m.pb], d.pa, d.pb, d.note);
 }
 
 }  // namespace
@@ -362,6 +373,7 @@ void run_member(SweepMember& m, const std::vector<std::string>& argv, const Swee
     table.finish(curve);
     for (const auto& sp : curve.special)
       if (sp.type != cont::PointType::EP) obs.message(m, describe_special(sp, m, id));
+    for (const auto& d : curve.discontinuities) obs.message(m, describe_discontinuity(d, m, id));
     const bool complete = curve.complete;
     const std::string reason = curve.stop_reason;
     obs.commit([&] { m.curves.push_back(std::move(curve)); });

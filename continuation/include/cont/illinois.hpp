@@ -12,7 +12,7 @@
 namespace cont {
 
 struct IllinoisResult {
-  double s = 0.0;       ///< the end of the final bracket with the smaller |f|
+  double s = 0.0;       ///< the end of the final bracket with the smaller (weighted) |f|
   double lo = 0.0, hi = 0.0;  ///< final bracket
   bool converged = false;     ///< the bracket is narrower than tol (not: f is small there)
   int iterations = 0;
@@ -75,7 +75,9 @@ IllinoisResult illinois(F&& f, double h, double f0, double fh, double tol, int m
       side = +1;
     }
   }
-  const bool a_smaller = std::abs(va) < std::abs(vb);
+  // Which end is returned is decided on the weighted values, as it always was (callers' results
+  // unchanged); f_s is the true value there.
+  const bool a_smaller = std::abs(fa) < std::abs(fb);
   r.s = a_smaller ? a : b;
   r.f_s = a_smaller ? va : vb;
   r.lo = std::min(a, b);
