@@ -73,6 +73,10 @@ std::string find_equilibrium(const cont::System& sys, const cont::Vec& p, cont::
   cont::Mat J(n, n);
   sys.rhs(u, p, f);
   if (!f.allFinite()) return "f is not finite at the guess";
+  // The guess is the equilibrium: no Jacobian needed (it may be infinite there, as of x^0.5 at 0,
+  // which the caller then reports as such).
+  iterations = 0;
+  if (f.lpNorm<Eigen::Infinity>() == 0.0) return "";
   for (iterations = 1; iterations <= 50; ++iterations) {
     sys.jacobian(u, p, J);
     if (!J.allFinite()) return "the Jacobian is not finite";
@@ -122,6 +126,8 @@ Start initial_state(const CaseSpec& spec, const ModelInstance& model) {
                                  table.size() ? "simulate.initial" : "the zero state", why));
   cont::Mat J(n, n);
   sys.jacobian(u, model.params, J);
+  if (const std::string bad = jacobian_not_finite(J, u, model.state_names); !bad.empty())
+    throw InputError(spec.path, "simulate.perturb", bad + " (start from simulate.initial without perturb)");
   const cont::Spectrum spec_j = cont::compute_spectrum(J, true);
   // Rightmost eigenvalue (first: sorted by decreasing real part); for a complex pair, the
   // eigenvector rotated so that its largest component is real, then its real part.

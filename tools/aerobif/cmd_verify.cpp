@@ -55,6 +55,9 @@ constexpr double kStableMatch = 1e-3;
 /// amplitude) from the equilibrium, or when its integration fails out there: the HGW's beam and
 /// stall terms blow up in finite time at a few hundred times its LCO amplitudes.
 constexpr double kEscapeFactor = 100.0;
+/// The verdict's opening where the diagram has `stable` null for the orbit.
+constexpr const char* kUnknownStability =
+    "the diagram leaves the orbit's stability unknown here (its Floquet multipliers are not accurate enough to tell)";
 /// Step budget of the integrator: this many steps per shortest oscillation period of the diagram.
 constexpr long kStepsPerPeriod = 5000;
 
@@ -161,10 +164,7 @@ struct Leading {
   std::string t_ref_kind;  ///< "period" | "time_constant"
 };
 
-Leading leading_mode(const cont::System& sys, const cont::Vec& u, const cont::Vec& p) {
-  const int n = sys.dim();
-  cont::Mat J(n, n);
-  sys.jacobian(u, p, J);
+Leading leading_mode(const cont::Mat& J) {
   const cont::Spectrum s = cont::compute_spectrum(J, true);
   Leading L;
   L.values = s.values;
@@ -215,6 +215,9 @@ struct BranchValues {
   double period = kNaN;
   double slowest = kNaN;  ///< slowest_multiplier (interpolated: the larger of the two points')
   bool stable = false;
+  /// False where the diagram leaves the stability open (`stable` null: the Floquet multipliers
+  /// were not accurate enough to tell); `stable` is then false and means nothing.
+  bool stability_known = true;
   /// Interpolated: the two branch points around p differ in stability, with no special point
   /// between them (a multiplier left the unit circle undetected): the stability at p is not known.
   bool stability_changes = false;
@@ -227,6 +230,12 @@ struct BranchValues {
   cont::Vec linear_min, linear_max;
   cont::Vec p2p() const { return max - min; }
 };
+
+/// "stable", "unstable" or, where the diagram could not tell, "unknown-stability" (as in "the ... LCO").
+std::string stability_word(const BranchValues& v) {
+  return !v.stability_known ? "unknown-stability" : v.stable ? "stable" : "unstable";
+}
+json stability_json(const BranchValues& v) { return v.stability_known ? json(v.stable) : json(nullptr); }
 
 /// The stored orbit, sampled: extremes of states and monitors, the mean state, samples for plots.
 struct SampledOrbit {
@@ -343,6 +352,13 @@ std::vector<double> p_list(const json& br) {
   return ps;
 }
 
+/// A point's `stable` entry: empty where it is null (the diagram could not tell) or missing.
+std::optional<bool> stability_of(const json& pt) {
+  const auto it = pt.find("stable");
+  if (it == pt.end() || !it->is_boolean()) return std::nullopt;
+  return it->get<bool>();
+}
+
 /// A periodic branch at p, interpolated in each bracket containing p; stable brackets first.
 std::vector<BranchValues> interpolate_periodic(const json& br, const Context& c, double p) {
   const std::vector<double> ps = p_list(br);
@@ -358,8 +374,10 @@ std::vector<BranchValues> interpolate_periodic(const json& br, const Context& c,
     v.bracket = {ps[static_cast<std::size_t>(i)], ps[static_cast<std::size_t>(i + 1)]};
     const json& a = pts[static_cast<std::size_t>(i)];
     const json& b = pts[static_cast<std::size_t>(i + 1)];
-    v.stable = a.value("stable", false) && b.value("stable", false);
-    v.stability_changes = a.value("stable", false) != b.value("stable", false);
+    const std::optional<bool> sa = stability_of(a), sb = stability_of(b);
+    v.stability_known = sa && sb;
+    v.stable = v.stability_known && *sa && *sb;
+    v.stability_changes = v.stability_known && *sa != *sb;
     v.slowest = std::max(slowest_multiplier(a), slowest_multiplier(b));
     auto interp = [&](const std::vector<int>& idx, double& period, cont::Vec& lo, cont::Vec& hi) {
       const std::vector<double> w = lagrange(ps, idx, p);
@@ -382,7 +400,7 @@ std::vector<BranchValues> interpolate_periodic(const json& br, const Context& c,
     out.push_back(std::move(v));
   }
   // Stable brackets first, then those whose stability changes inside, then unstable ones.
-  auto rank = [](const BranchValues& x) { return x.stable ? 0 : x.stability_changes ? 1 : 2; };
+  auto rank = [](const BranchValues& x) { return x.stable ? 0 : x.stability_changes || !x.stability_known ? 1 : 2; };
   std::stable_sort(out.begin(), out.end(), [&](const BranchValues& x, const BranchValues& y) { return rank(x) < rank(y); });
   return out;
 }
@@ -674,7 +692,7 @@ Outcome classify(const RunOutput& r, const Context& c, const cont::Vec& u_eq, do
       }
       if (o.match)
         o.text += fmt::format(" - the {} LCO of branch {} at this {} ({:.6g}, rel. diff {})",
-                              o.match->stable ? "stable" : "unstable", o.match->branch, c.pname, o.match->p2p()[mi],
+                              stability_word(*o.match), o.match->branch, c.pname, o.match->p2p()[mi],
                               fmt_rel(o.match_rel));
       return o;
     }
@@ -706,7 +724,7 @@ Outcome classify(const RunOutput& r, const Context& c, const cont::Vec& u_eq, do
       o.near = nearest_lco(c, o.p2p[mi], mi, kNearTolerance);
       if (o.near)
         o.text += fmt::format(" - near the {} LCO of branch {} at this {} ({:.6g}, rel. diff {}{})",
-                              o.near->lco.stable ? "stable" : "unstable", o.near->lco.branch, c.pname,
+                              stability_word(o.near->lco), o.near->lco.branch, c.pname,
                               o.near->lco.p2p()[mi], fmt_rel(o.near->rel),
                               std::isfinite(r.overall.period)
                                   ? fmt::format("; period {:.8g}{} vs {:.8g}{}", r.overall.period, tunit, o.near->lco.period, tunit)
@@ -768,10 +786,10 @@ json run_json(const RunOutput& r, const Context& c, const Outcome& o) {
   oj["period"] = num(o.period);
   if (std::isfinite(o.distance)) oj["distance_to_equilibrium"] = o.distance;
   if (o.match)
-    oj["match"] = {{"branch", o.match->branch}, {"stable", o.match->stable}, {"period", num(o.match->period)},
+    oj["match"] = {{"branch", o.match->branch}, {"stable", stability_json(*o.match)}, {"period", num(o.match->period)},
                    {"relative_difference", num(o.match_rel)}};
   if (o.near)
-    oj["near"] = {{"branch", o.near->lco.branch}, {"stable", o.near->lco.stable}, {"period", num(o.near->lco.period)},
+    oj["near"] = {{"branch", o.near->lco.branch}, {"stable", stability_json(o.near->lco)}, {"period", num(o.near->lco.period)},
                   {"relative_difference", num(o.near->rel)}, {"simulated_period", num(r.overall.period)}};
   j["outcome"] = oj;
   return j;
@@ -923,7 +941,7 @@ json branch_json(const BranchValues& b, const Context& c) {
   j["source"] = b.source;
   j["p"] = b.p;
   j["period"] = num(b.period);
-  j["stable"] = b.stable;
+  j["stable"] = stability_json(b);
   json mn = json::object(), mx = json::object(), pp = json::object();
   for (int i = 0; i < c.names.size(); ++i) {
     const std::string& k = c.names.all[static_cast<std::size_t>(i)];
@@ -1091,7 +1109,9 @@ int run_verify(const VerifyOptions& opt) {
   const int n = c.names.n;
 
   // ---- the point ----
-  enum class Mode { orbit, orbit_unstable, equilibrium, branch_periodic } mode = Mode::equilibrium;
+  // orbit_unknown: a label whose stability the diagram leaves open; started inside and outside as
+  // an unstable one, the simulation then tells which it is.
+  enum class Mode { orbit, orbit_unstable, orbit_unknown, equilibrium, branch_periodic } mode = Mode::equilibrium;
   const json* branch = nullptr;
   const json* special = nullptr;
   double p = kNaN;
@@ -1120,7 +1140,8 @@ int run_verify(const VerifyOptions& opt) {
       what = label;
       if (branch->value("kind", "equilibrium") == "periodic") {
         orbit = orbit_of(*special, n, where);
-        mode = special->value("stable", false) ? Mode::orbit : Mode::orbit_unstable;
+        const std::optional<bool> st = stability_of(*special);
+        mode = !st ? Mode::orbit_unknown : *st ? Mode::orbit : Mode::orbit_unstable;
       } else {
         u_guess = vec_of(special->at("u"));
         mode = Mode::equilibrium;
@@ -1229,7 +1250,8 @@ int run_verify(const VerifyOptions& opt) {
     reference.branch = branch->at("id").get<int>();
     reference.p = p;
     reference.period = orbit->T;
-    reference.stable = special->value("stable", false);
+    reference.stability_known = stability_of(*special).has_value();
+    reference.stable = stability_of(*special).value_or(false);
     reference.min = sampled->min;
     reference.max = sampled->max;
     reference.source = "orbit";
@@ -1249,7 +1271,11 @@ int run_verify(const VerifyOptions& opt) {
     const double amp = reference.p2p().head(n).cwiseAbs().maxCoeff();
     plan.bound = kEscapeFactor * std::max(eq_scale, amp);
   } else {
-    lead = leading_mode(*c.model.system, u_eq, c.params);
+    cont::Mat J(n, n);
+    c.model.system->jacobian(u_eq, c.params, J);
+    if (const std::string bad = jacobian_not_finite(J, u_eq, c.model.state_names); !bad.empty())
+      throw InputError(manifest.string(), by_branch ? "--p" : label, bad);
+    lead = leading_mode(J);
     delta = opt.perturb * eq_scale;
     setups.push_back({"perturbed_equilibrium", "history.csv", u_eq + delta * lead->d,
                       fmt::format("u_eq + {:.3g} d (d: real part of the eigenvector of the rightmost eigenvalue, max |d_i| = 1)", delta)});
@@ -1336,6 +1362,7 @@ int run_verify(const VerifyOptions& opt) {
   doc["p"] = p;
   doc["solver"] = opt.solver;
   doc["mode"] = mode == Mode::orbit ? "orbit" : mode == Mode::orbit_unstable ? "orbit_unstable"
+              : mode == Mode::orbit_unknown ? "orbit_unknown_stability"
               : mode == Mode::equilibrium ? "equilibrium" : "branch_periodic";
   doc["states"] = c.model.state_names;
   doc["monitors"] = c.model.monitor_names;
@@ -1389,7 +1416,13 @@ int run_verify(const VerifyOptions& opt) {
   doc["orbit_file"] = sampled ? json("orbit.csv") : json(nullptr);
 
   std::string verdict, verdict_text;
+  bool left_orbit = false;  ///< an orbit started inside and outside: a start has left it
   std::vector<std::string> lines;  // the summary printed
+  // Where the diagram has no stability for the orbit (`stable` null), verify.json says so.
+  if (mode == Mode::orbit_unknown || ((mode == Mode::branch_periodic) && !reference.stability_known))
+    doc["branch_stability"] = "unknown";
+  else if (mode == Mode::orbit || mode == Mode::orbit_unstable || mode == Mode::branch_periodic)
+    doc["branch_stability"] = reference.stability_changes ? "changes" : reference.stable ? "stable" : "unstable";
   lines.push_back(by_branch ? fmt::format("verify branch {} ({}) at {} by CVODE BDF (rtol {:g}, atol {:g}) in {}", opt.branch,
                                           branch->value("kind", "equilibrium"), param_text(c, p), opt.rtol, opt.atol, dir.string())
                             : fmt::format("verify {} (branch {}, {}, {}) by CVODE BDF (rtol {:g}, atol {:g}) in {}", what,
@@ -1481,6 +1514,13 @@ int run_verify(const VerifyOptions& opt) {
                      : periodic ? fmt::format("periodic, but {} differs from the branch by {:.2e} (tolerance {:g})", cmp.worst,
                                               cmp.max_rel, opt.tolerance)
                                 : "the motion does not settle on the branch's orbit: " + outcomes[0].text;
+    } else if (!reference.stability_known) {
+      // The diagram makes no claim: the simulation says which it is.
+      verdict = agree ? "confirmed" : "consistent";
+      verdict_text = agree ? fmt::format("{}; the simulation settles on the branch's orbit (agreement {:.2e}, worst: {}): "
+                                         "it is stable here", kUnknownStability, cmp.max_rel, cmp.worst)
+                           : fmt::format("{}; the simulation {}", kUnknownStability, outcomes[0].text);
+      doc["simulated_stability"] = agree ? "stable" : "unknown";
     } else if (reference.stability_changes) {
       const std::string where = fmt::format(
           "the branch changes stability between its points at {} = {:.8g} and {:.8g} with no special point between them "
@@ -1505,7 +1545,8 @@ int run_verify(const VerifyOptions& opt) {
     lines.push_back(run_line(r));
     lines.push_back(fmt::format("  started: {}", r.setup.start));
     lines.push_back(fmt::format("  settled: {}", outcomes[0].text));
-  } else if (mode == Mode::orbit_unstable && !runs.empty()) {
+  } else if ((mode == Mode::orbit_unstable || mode == Mode::orbit_unknown) && !runs.empty()) {
+    const bool unknown = mode == Mode::orbit_unknown;
     doc["branch_values"] = branch_json(reference, c);
     if (special && special->contains("multipliers_abs")) doc["branch_values"]["multipliers_abs"] = special->at("multipliers_abs");
     const double a_orb = reference.p2p()[mi];
@@ -1543,12 +1584,20 @@ int run_verify(const VerifyOptions& opt) {
                                    "departure; try a larger --max-periods)",
                                    max_periods, 1000 * opt.epsilon);
       } else if (in_leaves || out_leaves) {
-        verdict = "confirmed";
+        // Leaving an orbit of unknown stability shows it unstable but not that it is there.
+        verdict = unknown ? "consistent" : "confirmed";
+        left_orbit = true;
         verdict_text = in_leaves && out_leaves ? "the orbit is unstable: both starts leave it"
                                                : fmt::format("the orbit is unstable on one side only (the {} start {})",
                                                              in_leaves ? "outside" : "inside",
                                                              sides[in_leaves ? 1 : 0] == "stays" ? "returns to it"
                                                                                                  : "stays near it without settling");
+        if (unknown) {
+          doc["simulated_stability"] = in_leaves && out_leaves ? "unstable" : "semi_stable";
+          // "the orbit is unstable..." becomes "the simulation finds it unstable...".
+          verdict_text = fmt::format("{}; the simulation finds it {}", kUnknownStability,
+                                     verdict_text.substr(std::string_view("the orbit is ").size()));
+        }
         for (std::size_t k = 0; k < runs.size(); ++k)
           if (runs[k].failed())
             verdict_text += fmt::format("; the {} run's integration stopped early, after leaving the orbit", runs[k].setup.name);
@@ -1568,13 +1617,18 @@ int run_verify(const VerifyOptions& opt) {
         } else {
           doc["hysteresis"] = false;
         }
+      } else if (unknown) {
+        verdict = "confirmed";
+        verdict_text = fmt::format("{}; both starts return to the orbit: it is there and stable", kUnknownStability);
+        doc["simulated_stability"] = "stable";
       } else {
         verdict = "not_confirmed";
         verdict_text = "both starts return to the orbit: it behaves as stable";
       }
     }
-    lines.push_back(fmt::format("  orbit unstable on the branch (period {:.8g}{}, peak-to-peak {} {:.6g}); u_eq + (1 -/+ {:g})(u_orbit(0) - u_eq):",
-                                orbit->T, tu, mname, a_orb, opt.epsilon));
+    if (unknown && !doc.contains("simulated_stability")) doc["simulated_stability"] = "unknown";
+    lines.push_back(fmt::format("  orbit {} on the branch (period {:.8g}{}, peak-to-peak {} {:.6g}); u_eq + (1 -/+ {:g})(u_orbit(0) - u_eq):",
+                                unknown ? "of unknown stability" : "unstable", orbit->T, tu, mname, a_orb, opt.epsilon));
     for (std::size_t k = 0; k < runs.size(); ++k) {
       lines.push_back(run_line(runs[k]));
       lines.push_back(fmt::format("    {} ({}): {}", runs[k].setup.name, sides[k], outcomes[k].text));
@@ -1654,7 +1708,7 @@ int run_verify(const VerifyOptions& opt) {
   }
   // An unstable orbit is confirmed by both starts leaving it, which a run stopped early after it
   // had left shows as well; any other verdict needs every run to its end.
-  const bool answered_early = mode == Mode::orbit_unstable && verdict == "confirmed" && runs.size() == setups.size();
+  const bool answered_early = left_orbit && runs.size() == setups.size();
   if (!complete && verdict != "incomplete" && !answered_early) {
     verdict = "incomplete";
     verdict_text = g_interrupted ? "interrupted" : "a run did not finish";

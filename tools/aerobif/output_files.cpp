@@ -4,6 +4,8 @@
 #include <ctime>
 #include <fstream>
 
+#include <fmt/format.h>
+
 namespace aerobif {
 
 nlohmann::json number_or_null(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
@@ -28,6 +30,22 @@ void write_atomically(const std::filesystem::path& path, const std::string& text
     out << text;
   }
   std::filesystem::rename(tmp, path);
+}
+
+std::string jacobian_not_finite(const cont::Mat& J, const cont::Vec& u, const std::vector<std::string>& states) {
+  auto name = [&](int i) {
+    return i < static_cast<int>(states.size()) ? states[static_cast<std::size_t>(i)] : fmt::format("u{}", i + 1);
+  };
+  for (int j = 0; j < J.cols(); ++j)
+    for (int i = 0; i < J.rows(); ++i)
+      if (!std::isfinite(J(i, j))) {
+        std::string at;
+        for (int k = 0; k < u.size(); ++k) at += fmt::format("{}{} = {:.10g}", k ? ", " : "", name(k), u[k]);
+        return fmt::format("the Jacobian is not finite at the equilibrium {} (d({}')/d{} = {}): an infinite derivative "
+                           "there (as of x^0.5 at x = 0) leaves no eigenvalues to judge the equilibrium by",
+                           at, name(i), name(j), J(i, j));
+      }
+  return "";
 }
 
 }  // namespace aerobif

@@ -3,6 +3,7 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <vector>
 
 #include <cont/types.hpp>
 
@@ -16,5 +17,10 @@ nlohmann::json vec_json(const cont::Vec& v);
 std::string now_iso();
 /// Writes via a temporary file and rename, so a reader never sees a half-written result.
 void write_atomically(const std::filesystem::path& path, const std::string& text);
+
+/// "" where the Jacobian J at the equilibrium u is finite, else the reason, naming the first
+/// entry that is not ("the Jacobian is not finite at the equilibrium x = 0 (d(x')/dx = -inf)..."):
+/// an infinite derivative (x^0.5 at x = 0) leaves no spectrum to judge or perturb along.
+std::string jacobian_not_finite(const cont::Mat& J, const cont::Vec& u, const std::vector<std::string>& states);
 
 }  // namespace aerobif

@@ -1,7 +1,9 @@
 #include "aerobif/run_directory.hpp"
 #include "aerobif/output_files.hpp"
 
+#include <algorithm>
 #include <chrono>
+#include <cstdio>
 #include <ctime>
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
@@ -24,6 +26,10 @@ json complex_list(const cont::CVec& v) {
   return a;
 }
 
+/// A warning of an equilibrium branch as the run's list (and stderr) words it.
+std::string branch_warning(const cont::Branch& branch, const std::string& w) {
+  return fmt::format("branch {}: {}", branch.id, w);
+}
 
 }  // namespace
 
@@ -90,6 +96,12 @@ void RunDirectory::finish_branch(const cont::Branch& branch) {
   std::size_t& done = written_[branch.id];
   for (; done < branch.points.size(); ++done) write_row(out, branch, done);
   out.flush();
+  // What the continuer noticed but did not report as a point (a test function that jumped without
+  // vanishing): said once, as the branch ends, since the commands' own lists do not carry them.
+  for (const std::string& w : branch.warnings) {
+    log("warning: " + branch_warning(branch, w));
+    fmt::print(stderr, "aerobif: warning: {}\n", branch_warning(branch, w));
+  }
 }
 
 void RunDirectory::write_results(const std::vector<cont::Branch>& branches,
@@ -109,7 +121,13 @@ void RunDirectory::write_results(const std::vector<cont::Branch>& branches,
   doc["default_measure"] = spec_.plot.measure.empty() ? model_.default_measure : spec_.plot.measure;
   doc["plot_units"] = spec_.plot.units;
   doc["status"] = complete ? "complete" : "partial";
-  doc["warnings"] = warnings;
+  // The run's list holds the equilibrium branches' warnings too (each also in its branch).
+  std::vector<std::string> all_warnings = warnings;
+  for (const cont::Branch& br : branches)
+    for (const std::string& w : br.warnings)
+      if (std::find(all_warnings.begin(), all_warnings.end(), branch_warning(br, w)) == all_warnings.end())
+        all_warnings.push_back(branch_warning(br, w));
+  doc["warnings"] = all_warnings;
   doc["aerobif_version"] = version();
   cont::Vec params = model_.params, mon;
   auto monitors_of = [&](const cont::Point& pt) {
@@ -132,6 +150,7 @@ void RunDirectory::write_results(const std::vector<cont::Branch>& branches,
     // The equilibrium continuer counts its point budget a regular end; the branch goes on past it.
     jb["complete"] = br.complete && br.stop_reason != "max_points reached";
     jb["stop_reason"] = br.stop_reason;
+    jb["warnings"] = br.warnings;
     json pts = json::array();
     for (const cont::Point& pt : br.points) {
       json jp;
