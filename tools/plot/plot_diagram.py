@@ -3,7 +3,9 @@
 
 Conventions of the field: equilibria thin solid where stable, dashed where unstable; periodic
 branches (LCOs) drawn by their maximum (and minimum) of the measure, thick solid where stable,
-dashed where unstable; special points marked "+" and labelled.
+dashed where unstable; where the run could not tell (`stable` null: Floquet multipliers not
+accurate enough) dotted grey, "stability unknown", never drawn as unstable; special points marked
+"+" and labelled.
 
 usage: plot_diagram.py RUN_DIR [--measure NAME] [--units si|imperial]
   NAME: a state, a monitor, or "norm" (Euclidean norm of the state); default: the run's.
@@ -48,6 +50,25 @@ def measure_of(point, name, states, kind):
             return v["min"], v["max"]
         return v
     raise KeyError(name)
+
+
+UNKNOWN_COLOUR = "0.55"  # grey: a branch stretch whose stability the run could not tell
+UNKNOWN_LABEL = "stability unknown"
+
+
+def stability_of(point):
+    """True, False, or None where diagram.json has `stable` null (or missing): unknown."""
+    v = point.get("stable")
+    return None if v is None else bool(v)
+
+
+def line_style(stable, thick):
+    """Line width and style: solid stable, dashed unstable, dotted (grey) unknown."""
+    if stable is None:
+        return (1.8 if thick else 1.0), ":"
+    if stable:
+        return (2.6 if thick else 1.0), "-"
+    return 1.0, "--"
 
 
 def segments(xs, ys, flags):
@@ -96,6 +117,19 @@ def main():
 
     fig, ax = plt.subplots(figsize=(7.5, 5.0))
     colours = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    unknown_labelled = False
+
+    def draw(sx, sy, st, colour, thick, label):
+        """One stretch of equal stability; the first unknown one carries the legend's entry."""
+        nonlocal unknown_labelled
+        lw, ls = line_style(st, thick)
+        if st is not None:
+            ax.plot(sx, sy, color=colour, lw=lw, ls=ls, label=label)
+            return
+        if label:  # the branch's legend entry in its colour, even where it starts unknown
+            ax.plot([], [], color=colour, lw=lw, ls="-", label=label)
+        ax.plot(sx, sy, color=UNKNOWN_COLOUR, lw=lw, ls=ls, label=None if unknown_labelled else UNKNOWN_LABEL)
+        unknown_labelled = True
     for k, br in enumerate(doc["branches"]):
         colour = colours[k % len(colours)]
         pts = br["points"]
@@ -103,22 +137,21 @@ def main():
             continue
         kind = br.get("kind", "equilibrium")
         xs = [p["p"] * px for p in pts]
-        stable = [bool(p["stable"]) for p in pts]
+        stable = [stability_of(p) for p in pts]
         if kind == "periodic":
             lo_hi = [measure_of(p, measure, states, kind) for p in pts]
             labelled = False
             for sel in (1, 0):
                 ys = [v[sel] * my for v in lo_hi]
                 for sx, sy, st in segments(xs, ys, stable):
-                    ax.plot(sx, sy, color=colour, lw=2.6 if st else 1.0, ls="-" if st else "--",
-                            label=None if labelled else f"LCO {br['id']} (from {br['from']}): max/min")
+                    draw(sx, sy, st, colour, True,
+                         None if labelled else f"LCO {br['id']} (from {br['from']}): max/min")
                     labelled = True
         else:
             ys = [measure_of(p, measure, states, kind) * my for p in pts]
             first = True
             for sx, sy, st in segments(xs, ys, stable):
-                ax.plot(sx, sy, color=colour, lw=1.0, ls="-" if st else "--",
-                        label=f"branch {br['id']} (from {br['from']})" if first else None)
+                draw(sx, sy, st, colour, False, f"branch {br['id']} (from {br['from']})" if first else None)
                 first = False
         for sp in br.get("special", []):
             if sp["type"] == "EP":
@@ -134,11 +167,13 @@ def main():
     ax.set_ylabel(f"{measure} [{munit}]" if munit != "-" else measure)
     title = (f"{os.path.basename(os.path.abspath(args.run_dir))}: equilibria thin, LCO extremes thick; "
              "solid stable, dashed unstable")
+    if unknown_labelled:
+        title += ", dotted stability unknown"
     if doc.get("status") == "partial":
         title += " (partial run)"
     ax.set_title(title, fontsize=10)
     ax.grid(True, alpha=0.3)
-    if len(doc["branches"]) > 1:
+    if len(doc["branches"]) > 1 or unknown_labelled:
         ax.legend(fontsize=8, loc="best")
     fig.tight_layout()
     for ext in ("png", "svg"):
