@@ -166,3 +166,43 @@ initial = { x = 0.0, y = 0.0 }
   CHECK(r.err.find("d(x')/dx = -inf") != std::string::npos);
   CHECK(!clitest::fs::exists(s.dir / "sim"));
 }
+
+TEST_CASE("verify an equilibrium label where the Jacobian is infinite is a one line error naming the entry") {
+  Scratch s("verify-infinite-jacobian");
+  // A linear focus x' = −x − y, y' = x + (b − 1) y, labelled at b = 0.25 (the origin); then the
+  // manifest's model is changed to x' = −x^0.5 − y, whose ∂(x')/∂x is −∞ at that equilibrium.
+  s.write("lin.toml", R"(
+[model]
+states = ["x", "y"]
+[model.parameters]
+b = 0.0
+[model.equations]
+x = "-x - y"
+y = "x + (b - 1)*y"
+[continuation]
+parameter = "b"
+range     = [0.0, 0.5]
+start     = { x = 0.0, y = 0.0 }
+at        = [0.25]
+[continuation.periodic]
+enabled = false
+)");
+  REQUIRE(s.run("diagram lin.toml --out run --quiet --no-plot").code == 0);
+  const std::string manifest = clitest::slurp(s.dir / "run/manifest.toml");
+  const std::string from = "x = '-x - y'";
+  const auto at = manifest.find(from);
+  REQUIRE(at != std::string::npos);
+  s.write("run/manifest.toml", std::string(manifest).replace(at, from.size(), "x = '-x^0.5 - y'"));
+  const json d = json::parse(clitest::slurp(s.dir / "run/diagram.json"));
+  std::string label;
+  for (const json& sp : d["branches"][0]["special"])
+    if (sp["type"] == "UZ") label = sp["label"].get<std::string>();
+  REQUIRE(!label.empty());
+  const auto r = s.run("verify run/" + label + " --no-plot");
+  CAPTURE(r.err);
+  CHECK(r.code == 2);
+  CHECK(clitest::line_count(r.err) == 1);
+  CHECK(r.err.find("manifest.toml: " + label + ": the Jacobian is not finite at the equilibrium") != std::string::npos);
+  CHECK(r.err.find("d(x')/dx = -inf") != std::string::npos);
+  CHECK(!clitest::fs::exists(s.dir / "run" / ("verify-" + label)));
+}
