@@ -3,7 +3,6 @@
 #include <Eigen/Eigenvalues>
 #include <Eigen/LU>
 #include <Eigen/QR>
-#include <Eigen/SVD>
 #include <Eigen/SparseCore>
 #include <Eigen/SparseLU>
 #include <algorithm>
@@ -130,16 +129,45 @@ void grouped_chain(const std::vector<CondensedInterval>& cond, int n, const Floq
   flush();
 }
 
-/// The right null vector of P + μS: u_0 of the eigenfunction of μ (u_N = μu_0).
-CVec null_vector(const Pencil& pen, Complex mu) {
-  const CMat K = pen.P.cast<Complex>() + mu * pen.S.cast<Complex>();
-  Eigen::JacobiSVD<CMat> svd(K, Eigen::ComputeFullV);
-  return svd.matrixV().col(K.cols() - 1);
+/// |cos| of the angle between the flow and u_0 of the eigenfunction of the real multiplier mu,
+/// from inverse iteration on the periodic chain (floquet_eigenfunction); −1 if that fails. Not
+/// the null vector of the collapsed pencil P + μS: with a strongly damped state (a multiplier
+/// e^−36, a Rössler cycle) both P and S are numerically rank deficient after the elimination, so
+/// P + μS has a null space of rounding noise for every μ and its "eigenvector" is arbitrary.
+double flow_alignment(const std::vector<CondensedInterval>& cond, int n, double mu, const Vec& flow) {
+  const Mat U = floquet_eigenfunction(cond, n, mu);
+  if (U.size() == 0 || !U.allFinite()) return -1.0;
+  return std::abs(U.col(0).dot(flow)) / (U.col(0).norm() * flow.norm());
+}
+
+/// The trivial multiplier's index in the sorted list. Its eigenvector is the flow; the nearest
+/// to 1 is not enough near a Hopf point (the amplitude direction's multiplier e^{σT} → 1) or a
+/// fold or branch point of cycles, where a second multiplier passes within the trivial one's
+/// error of 1. The trivial one is real, so only real multipliers within trivial_window of 1 are
+/// compared by their eigenvectors; with no flow, one candidate, or no eigenvector computed
+/// (e.g. a double 1 split into a complex pair at the Hopf point itself), the one nearest 1.
+int trivial_index(const CVec& mu, const std::vector<CondensedInterval>& cond, int n, const Vec* flow,
+                  const FloquetSettings& s) {
+  int nearest = 0;
+  std::vector<int> candidates;
+  for (int i = 0; i < mu.size(); ++i) {
+    const double d = std::abs(mu[i] - 1.0);
+    if (d < std::abs(mu[nearest] - 1.0)) nearest = i;
+    if (d <= s.trivial_window && mu[i].imag() == 0.0) candidates.push_back(i);
+  }
+  if (!flow || !(flow->norm() > 0.0) || candidates.size() < 2) return nearest;
+  int best = -1;
+  double align = -1.0;
+  for (int i : candidates) {
+    const double c = flow_alignment(cond, n, mu[i].real(), *flow);
+    if (c > align) align = c, best = i;
+  }
+  return best >= 0 ? best : nearest;
 }
 
 /// Sorted by decreasing modulus, the trivial multiplier marked and its error recorded.
 FloquetResult finish(const CVec& mu, const std::vector<CondensedInterval>& cond, int n, const Vec* flow,
-                     const FloquetSettings& s, const Pencil* known_pencil) {
+                     const FloquetSettings& s) {
   FloquetResult res;
   std::vector<int> order(n);
   std::iota(order.begin(), order.end(), 0);
@@ -147,24 +175,7 @@ FloquetResult finish(const CVec& mu, const std::vector<CondensedInterval>& cond,
                    [&](int a, int b) { return std::abs(mu[a]) > std::abs(mu[b]); });
   res.multipliers.resize(n);
   for (int i = 0; i < n; ++i) res.multipliers[i] = mu[order[i]];
-  double best = std::numeric_limits<double>::infinity();
-  std::vector<int> candidates;
-  for (int i = 0; i < n; ++i) {
-    const double d = std::abs(res.multipliers[i] - 1.0);
-    if (d < best) best = d, res.trivial = i;
-    if (d <= s.trivial_window) candidates.push_back(i);
-  }
-  // Several multipliers near 1: the trivial one is the one whose eigenvector is the flow.
-  if (flow && flow->norm() > 0 && candidates.size() > 1) {
-    const Pencil pen = known_pencil ? *known_pencil : collapse(cond, n);
-    const CVec f = flow->cast<Complex>() / flow->norm();
-    double align = -1.0;
-    for (int i : candidates) {
-      const CVec v = null_vector(pen, res.multipliers[i]);
-      const double c = std::abs(v.dot(f)) / std::max(1e-300, v.norm());
-      if (c > align) align = c, res.trivial = i;
-    }
-  }
+  res.trivial = trivial_index(res.multipliers, cond, n, flow, s);
   res.trivial_error = std::abs(res.multipliers[res.trivial] - 1.0);
   res.ok = true;
   return res;
@@ -206,14 +217,14 @@ FloquetResult fallback(const std::vector<CondensedInterval>& cond, int n, const 
   const Pencil pen = collapse(cond, n);
   CVec mu;
   FloquetResult chain;
-  if (collapsed_eigenvalues(pen, n, mu)) chain = finish(mu, cond, n, flow, s, &pen);
+  if (collapsed_eigenvalues(pen, n, mu)) chain = finish(mu, cond, n, flow, s);
   // The explicit product is accurate for the largest multipliers: where the collapsed pencil has
   // lost even the trivial one, keep whichever is better.
   Mat M = Mat::Identity(n, n);
   for (const auto& c : cond) M = (-Eigen::PartialPivLU<Mat>(c.B).solve(c.A)) * M;
   const Pencil naive{-M, Mat::Identity(n, n)};
   FloquetResult product;
-  if (collapsed_eigenvalues(naive, n, mu)) product = finish(mu, cond, n, flow, s, &pen);
+  if (collapsed_eigenvalues(naive, n, mu)) product = finish(mu, cond, n, flow, s);
   if (!chain.ok) return product;
   return product.ok && product.trivial_error < chain.trivial_error ? product : chain;
 }
@@ -227,7 +238,7 @@ FloquetResult floquet_multipliers(const std::vector<CondensedInterval>& cond, in
   grouped_chain(cond, n, s, A, E);
   const PeriodicEigenvalues pe = periodic_eigenvalues(std::move(A), std::move(E));
   if (!pe.ok) return fallback(cond, n, flow, s);
-  FloquetResult res = finish(pe.values, cond, n, flow, s, nullptr);
+  FloquetResult res = finish(pe.values, cond, n, flow, s);
   res.periodic_schur = true;
   return res;
 }

@@ -12,8 +12,10 @@
 // (a product of factors with condition product ≤ FloquetSettings::group_condition costs at most
 // that factor of relative accuracy), which shortens the chain the QZ iteration sweeps.
 //
-// The collapsed pencil is still used for eigenvectors (the null vector of P + μS is accurate for
-// a multiplier of moderate size) and as the fallback if the periodic QZ does not converge.
+// The collapsed pencil is only the fallback if the periodic QZ does not converge. It gives no
+// eigenvectors: a strongly damped state leaves P and S both numerically rank deficient, so that
+// P + μS has a null space of rounding noise for every μ. The eigenvector that identifies the
+// trivial multiplier comes from inverse iteration on the periodic chain (floquet_eigenfunction).
 #pragma once
 #include <vector>
 
@@ -23,7 +25,7 @@ namespace cont::po {
 
 struct FloquetResult {
   CVec multipliers;     ///< all n, sorted by decreasing modulus; the trivial one included
-  int trivial = -1;     ///< index of the trivial multiplier (the one nearest 1)
+  int trivial = -1;     ///< index of the trivial multiplier (eigenvector the flow; else nearest 1)
   double trivial_error = 0.0;  ///< |μ_trivial − 1|: an accuracy figure of the computation
   bool ok = false;
   /// True when the multipliers come from the periodic QZ (each relatively accurate); false for
@@ -43,8 +45,10 @@ struct FloquetSettings {
 };
 
 /// `flow`: u'(0) of the orbit, the eigenvector of the trivial multiplier. With it the trivial
-/// multiplier is the one (within trivial_window of 1) whose eigenvector is most nearly parallel
-/// to the flow — robust where another multiplier passes near +1; without it, the one nearest 1.
+/// multiplier is the real one (within trivial_window of 1) whose eigenfunction on the periodic
+/// chain is most nearly parallel to the flow at t = 0 — robust near a Hopf point, where the
+/// amplitude direction's multiplier e^{σT} is close to 1 too, and where another multiplier passes
+/// +1; without it (or with fewer than two real candidates), the one nearest 1.
 FloquetResult floquet_multipliers(const std::vector<CondensedInterval>& cond, int n,
                                   const Vec* flow = nullptr, const FloquetSettings& s = {});
 
