@@ -1,5 +1,6 @@
 #include "cont/eigen_tracking.hpp"
 
+#include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -178,6 +179,58 @@ bool extremum_near_axis(double s_prev, double v_prev, double v0, double h, doubl
   if (side * v <= 0.0) return true;          // the model crosses the axis inside the step
   if (side * (v - v_near) >= 0.0) return false;  // the extremum turns away from the axis
   return std::abs(v) < std::abs(v - v_near);
+}
+
+double eigenvalue_real_slope(const Mat& A, const Mat& dA, Complex lambda) {
+  const int n = static_cast<int>(A.rows());
+  // Shifted slightly off λ so the factorisation is not exactly singular; two inverse iterations
+  // from a generic start give both eigenvectors of a simple eigenvalue to working accuracy.
+  const double shift = 1e-10 * std::max(1.0, std::abs(lambda));
+  CMat M = A.cast<Complex>();
+  M.diagonal().array() -= lambda + Complex(shift, shift);
+  Eigen::PartialPivLU<CMat> lu(M);
+  CVec q = CVec::Ones(n), p = CVec::Ones(n);
+  for (int k = 0; k < n; ++k) q[k] = Complex(1.0 + 0.1 * k, 0.3), p[k] = Complex(1.0 - 0.05 * k, -0.2);
+  for (int it = 0; it < 2; ++it) {
+    q = lu.solve(q).normalized();
+    p = lu.adjoint().solve(p).normalized();
+  }
+  const Complex pq = p.dot(q);  // p*q
+  if (!(std::abs(pq) > 0.0)) return std::nan("");
+  const Complex num = p.dot(dA.cast<Complex>() * q);
+  return (num / pq).real();
+}
+
+namespace {
+double hermite(double x, double v0, double d0, double h, double v1, double d1) {
+  const double x2 = x * x, x3 = x2 * x;
+  return (2 * x3 - 3 * x2 + 1) * v0 + (x3 - 2 * x2 + x) * h * d0 + (-2 * x3 + 3 * x2) * v1 +
+         (x3 - x2) * h * d1;
+}
+constexpr int kCubicSamples = 64;  ///< samples of the cubic on [0, h]: finer than its 2 extrema
+}  // namespace
+
+bool cubic_near_axis(double v0, double d0, double h, double v1, double d1) {
+  if (!(h > 0.0) || !std::isfinite(d0) || !std::isfinite(d1)) return false;
+  if ((v0 > 0) != (v1 > 0)) {  // one crossing at least: does the model cross three times?
+    int changes = 0;
+    double last = v0;
+    for (int k = 1; k <= kCubicSamples; ++k) {
+      const double v = hermite(static_cast<double>(k) / kCubicSamples, v0, d0, h, v1, d1);
+      if ((v > 0) != (last > 0)) ++changes;
+      last = v;
+    }
+    return changes > 1;
+  }
+  const double side = v0 > 0 ? 1.0 : -1.0;
+  const double v_near = side * v0 < side * v1 ? v0 : v1;
+  // Hermite basis on x = s/h ∈ [0, 1]; the interior extremum closest to the axis.
+  double closest = side * v_near;
+  for (int k = 1; k < kCubicSamples; ++k)
+    closest = std::min(closest, side * hermite(static_cast<double>(k) / kCubicSamples, v0, d0, h, v1, d1));
+  if (closest <= 0.0) return true;                  // the model crosses the axis inside
+  if (closest >= side * v_near) return false;      // it never comes nearer than the ends
+  return closest < side * v_near - closest;         // nearer than its own excursion
 }
 
 }  // namespace cont

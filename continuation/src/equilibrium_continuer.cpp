@@ -188,19 +188,47 @@ std::optional<EquilibriumContinuer::HopfFound> EquilibriumContinuer::locate_hopf
   return HopfFound{r, lambda};
 }
 
-bool EquilibriumContinuer::hides_double_crossing(const Spectrum& spec1, const EigenMatch& match,
-                                                 double h) const {
+bool EquilibriumContinuer::hides_double_crossing(const StepPoint& p0, const StepPoint& p1,
+                                                 const Spectrum& spec1,
+                                                 const EigenMatch& match) const {
   const CVec& v0 = spec_.values;
-  if (prev_values_.size() != v0.size() || !(prev_step_ > 0.0)) return false;
+  const double h = (p1.y - p0.y).norm();
+  const bool have_prev = prev_values_.size() == v0.size() && prev_step_ > 0.0;
   const double thr = s_.stability_tolerance * std::max(spec_.scale, spec1.scale);
+  // dJ/ds at both ends, by a forward difference along the tangent; computed only when needed.
+  Mat J0, J1, dJ0, dJ1;
+  auto slopes_ready = [&] {
+    if (dJ0.size()) return;
+    const double e0 = std::sqrt(std::numeric_limits<double>::epsilon()) *
+                      std::max(1.0, p0.y.lpNorm<Eigen::Infinity>());
+    const double e1 = std::sqrt(std::numeric_limits<double>::epsilon()) *
+                      std::max(1.0, p1.y.lpNorm<Eigen::Infinity>());
+    J0 = prob_.state_jacobian(p0.y);
+    J1 = prob_.state_jacobian(p1.y);
+    dJ0 = (prob_.state_jacobian(p0.y + e0 * p0.t) - J0) / e0;
+    dJ1 = (prob_.state_jacobian(p1.y + e1 * p1.t) - J1) / e1;
+  };
   for (int i = 0; i < v0.size(); ++i) {
     if (v0[i].imag() < 0.0) continue;  // one of each conjugate pair
-    const double a = prev_values_[i].real(), b = v0[i].real();
-    const double c = spec1.values[match.to[i]].real();
-    // Real parts at round-off level (neutral modes) and crossings already seen are not this test.
-    if (std::abs(a) <= thr || std::abs(b) <= thr || std::abs(c) <= thr) continue;
-    if ((a > 0) != (b > 0) || (b > 0) != (c > 0)) continue;
-    if (extremum_near_axis(-prev_step_, a, b, h, c)) return true;
+    const double b = v0[i].real(), c = spec1.values[match.to[i]].real();
+    if (std::abs(b) <= thr || std::abs(c) <= thr) continue;  // neutral modes: round-off
+    if ((b > 0) != (c > 0)) {  // a crossing in the step: does it hide two more?
+      slopes_ready();
+      if (cubic_near_axis(b, eigenvalue_real_slope(J0, dJ0, v0[i]), h, c,
+                          eigenvalue_real_slope(J1, dJ1, spec1.values[match.to[i]])))
+        return true;
+      continue;
+    }
+    const double a = have_prev ? prev_values_[i].real() : b;
+    if (have_prev && std::abs(a) > thr && (a > 0) == (b > 0) &&
+        extremum_near_axis(-prev_step_, a, b, h, c))
+      return true;
+    // Within its own motion of the axis: ask the eigenvalue's derivatives.
+    if (std::min(std::abs(b), std::abs(c)) > std::abs(c - b) + std::abs(b - a)) continue;
+    slopes_ready();
+    const double d0 = eigenvalue_real_slope(J0, dJ0, v0[i]);
+    const double d1 = eigenvalue_real_slope(J1, dJ1, spec1.values[match.to[i]]);
+    if (cubic_near_axis(b, d0, h, c, d1)) return true;
   }
   return false;
 }
@@ -240,8 +268,8 @@ bool EquilibriumContinuer::handle_events(const StepPoint& p0, const Tests& t0,
     if (!at_min_step && crossings.empty() && std::abs(t1.n_unstable - t0.n_unstable) >= 2 &&
         !lp_change && !bp_change)
       return false;
-    if (!at_min_step && crossings.empty() && guard_halvings_ < s_.extremum_guard_halvings &&
-        hides_double_crossing(spec1, match, (p1.y - p0.y).norm())) {
+    if (!at_min_step && crossings.size() <= 1 && guard_halvings_ < s_.extremum_guard_halvings &&
+        hides_double_crossing(p0, p1, spec1, match)) {
       ++guard_halvings_;
       return false;
     }

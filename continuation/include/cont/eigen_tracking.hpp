@@ -11,8 +11,10 @@
 //
 // Two crossings in one step leave counts and signs unchanged. They are caught by following every
 // eigenvalue individually (matching spectra point to point) — two pairs crossing in opposite
-// directions — and by a three-point quadratic model of each tracked real part, which flags a step
-// whose interior extremum comes near the axis (one pair unstable and back) for a shorter step.
+// directions — and, for one pair unstable and back, by two models of each tracked real part near
+// the axis: the quadratic through three points, and the Hermite cubic from the eigenvalue's
+// derivatives at both ends (first-order perturbation theory); either flags a step whose interior
+// extremum comes near the axis for a shorter step.
 #pragma once
 #include <optional>
 #include <vector>
@@ -73,5 +75,15 @@ class PairTracker {
 /// closer to the axis than its own excursion beyond the nearer end — the step may hide a crossing
 /// and back.
 bool extremum_near_axis(double s_prev, double v_prev, double v0, double h, double v1);
+
+/// d Re λ/ds = Re(p*A′q / p*q) of a simple eigenvalue λ of A (q, p its right and left
+/// eigenvectors, by inverse iteration), A′ = dA/ds the derivative of the Jacobian along the branch.
+double eigenvalue_real_slope(const Mat& A, const Mat& dA, Complex lambda);
+
+/// The Hermite cubic on [0, h] with values v0, v1 and slopes d0, d1. Ends on one side: true when
+/// it crosses the axis inside or comes closer to it than its own excursion beyond the nearer end
+/// (the rule of extremum_near_axis, from derivatives instead of a third point). Ends on both
+/// sides: true when it crosses three times (the step hides two more crossings).
+bool cubic_near_axis(double v0, double d0, double h, double v1, double d1);
 
 }  // namespace cont

@@ -66,9 +66,11 @@ class EquilibriumContinuer {
   bool handle_events(const StepPoint& p0, const Tests& t0, const Spectrum& spec0,
                      const StepPoint& p1, const Tests& t1, const Spectrum& spec1,
                      const EigenMatch& match, bool& leaves_bounds);
-  /// True when a tracked real part is predicted to come near the axis and back inside the step
-  /// (three-point quadratic through the previous point, the current one and the candidate).
-  bool hides_double_crossing(const Spectrum& spec1, const EigenMatch& match, double h) const;
+  /// True when a tracked real part is predicted to come near the axis and back inside the step:
+  /// by the quadratic through the previous point, the current one and the candidate, or, for an
+  /// eigenvalue within its own motion of the axis, by the Hermite cubic from its derivatives.
+  bool hides_double_crossing(const StepPoint& p0, const StepPoint& p1, const Spectrum& spec1,
+                             const EigenMatch& match) const;
   /// A located zero of a test function that does not vanish there (a jump, a pole) is no point.
   bool satisfies_condition(double tau, double tau0, double tau1, double floor) const;
   /// Locates the zero of a crossing pair's mean real part in the step; nullopt when there is no
