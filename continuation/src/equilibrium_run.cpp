@@ -2,11 +2,17 @@
 
 #include <deque>
 #include <fmt/format.h>
+#include <limits>
 
 #include "cont/branch_switch.hpp"
 #include "cont/lyapunov.hpp"
 
 namespace cont {
+namespace {
+/// l1 is reported only while its estimated relative error κ³ε stays below this: beyond it, not
+/// even its sign (the criticality) can be trusted to a margin.
+constexpr double kLyapunovMaxRelativeError = 0.1;
+}  // namespace
 
 void annotate_hopf(const EquilibriumProblem& prob, SpecialPoint& sp) {
   const Vec& params = prob.params_at([&] {
@@ -26,6 +32,20 @@ void annotate_hopf(const EquilibriumProblem& prob, SpecialPoint& sp) {
   const double scale = std::max(1.0, std::abs(r.l1));
   const double zero = r.derivatives == Derivative::exact ? 1e-12 * scale : 1e-6 * scale;
   sp.criticality = criticality(r.l1, zero);
+  // Near a Bogdanov–Takens point the Hopf pair is nearly defective: with ⟨p, q⟩ = 1 and |q| = 1,
+  // κ = |p| grows like 1/ω, and the formula's solves lose about κ³ε of relative accuracy
+  // (measured on BT normal forms: 0.7 % at κ³ε = 7e-3, a wrong sign at κ³ε = 2e2).
+  const double kappa = r.p.norm();
+  const double l1_error = kappa * kappa * kappa * std::numeric_limits<double>::epsilon();
+  if (std::isfinite(r.l1) && l1_error > kLyapunovMaxRelativeError) {
+    sp.note = fmt::format(
+        "l1 not reliable: the Hopf pair is nearly defective (omega = {:.3g}, eigenvalue condition "
+        "{:.3g}: near a Bogdanov-Takens point), estimated relative error {:.2g} of the computed "
+        "value {:.6g}",
+        sp.omega, kappa, l1_error, r.l1);
+    sp.first_lyapunov = std::nan("");
+    sp.criticality = "unknown";
+  }
 }
 
 namespace {

@@ -305,3 +305,57 @@ TEST_CASE("a start where the jacobian is infinite is reported as not finite rath
   CHECK(message.find("the Jacobian is not finite (entry (1, 1) = -inf)") != std::string::npos);
   CHECK(message.find("singular") == std::string::npos);
 }
+
+namespace {
+/// Bogdanov–Takens normal form with a small Hopf frequency: x' = y, y' = b − ω²x + x² + xy.
+/// Along x² − ω²x + b = 0 the trace is x and the determinant ω² − 2x: a Hopf point at b = 0
+/// (x = 0) with frequency ω, a fold ω⁴/4 later; the pair is nearly defective (condition ~1/ω).
+struct SlowBogdanovTakens {
+  double omega = 1e-2;
+  std::vector<std::string> names{"b"};
+  int dim() const { return 2; }
+  const std::vector<std::string>& param_names() const { return names; }
+  void rhs(CVecRef u, CVecRef p, VecRef f) const {
+    f[0] = u[1];
+    f[1] = p[0] - omega * omega * u[0] + u[0] * u[0] + u[0] * u[1];
+  }
+  void jacobian(CVecRef u, CVecRef, MatRef J) const {
+    J << 0.0, 1.0, -omega * omega + 2 * u[0] + u[1], u[0];
+  }
+};
+}  // namespace
+
+TEST_CASE("l1 next to a bogdanov takens point is given while accurate and withheld when not") {
+  const Settings s = case_file_defaults(-1.0, 1.0);
+  SUBCASE("omega 1e-2: subcritical") {
+    const auto r = run_model(wrap(SlowBogdanovTakens{.omega = 1e-2}), -1.0, Vec::Constant(2, -1.0), s);
+    const auto hb = all_of(r, PointType::HB);
+    REQUIRE(hb.size() == 1);
+    CHECK(std::abs(hb[0]->point.p) < 1e-8);
+    CHECK(hb[0]->omega == doctest::Approx(1e-2).epsilon(1e-6));
+    CHECK(hb[0]->criticality == "subcritical");
+  }
+  SUBCASE("omega 1e-6: the pair is too near defective for the sign of l1") {
+    const auto r = run_model(wrap(SlowBogdanovTakens{.omega = 1e-6}), -1.0, Vec::Constant(2, -1.0), s);
+    const auto hb = all_of(r, PointType::HB);
+    REQUIRE(hb.size() == 1);
+    CHECK(std::abs(hb[0]->point.p) < 1e-8);
+    CHECK(std::isnan(hb[0]->first_lyapunov));
+    CHECK(hb[0]->criticality == "unknown");
+    CHECK(hb[0]->note.find("not reliable") != std::string::npos);
+  }
+}
+
+TEST_CASE("hopf point with omega 1e-13 of the matrix norm is found next to a mode of -1e8") {
+  // ε‖A‖ ≈ 2e-8, so ω = 1e-5 is about 450 times the pair's round-off.
+  MixedHopf m;
+  m.K = 1e8;
+  m.omega = 1e-5;
+  m.a = [](double mu) { return mu - 0.3; };
+  const Settings s = case_file_defaults(0.0, 1.0);
+  const auto r = run_model(wrap(m), 0.0, Vec::Zero(3), s);
+  const auto hb = all_of(r, PointType::HB);
+  REQUIRE(hb.size() == 1);
+  CHECK(std::abs(hb[0]->point.p - 0.3) < 1e-8);
+  CHECK(hb[0]->omega == doctest::Approx(1e-5).epsilon(1e-4));  // ω read off a spectrum of norm 1e8
+}

@@ -30,10 +30,10 @@ struct Settings {
   double stability_tolerance = 1e-11;
   /// A located critical pair is a Hopf pair (±iω), not a real pair (a neutral saddle ±μ), when
   /// ω exceeds this many times the pair's own round-off κ·ε·‖A‖_F (κ = |p||q|/|p*q| the condition
-  /// of the eigenvalue): the QR algorithm perturbs eigenvalues by a modest multiple of κ·ε·‖A‖, so
-  /// 1e3 of it is clear of noise yet far below any physical frequency (not a fraction of max|λ|,
-  /// which a fast stable mode makes huge).
-  double hopf_omega_accuracy_factor = 1e3;
+  /// of the eigenvalue): a real pair ±μ comes out of the QR algorithm complex only when its
+  /// members lie within about κ·ε·‖A‖ of each other, so 10 of it is clear of that noise (not a
+  /// fraction of max|λ|, which a fast stable mode makes huge).
+  double hopf_omega_accuracy_factor = 10.0;
   /// An eigenvalue's match across a step is ambiguous when another eigenvalue on the other side
   /// of the imaginary axis lies within this factor of the matched distance: nearest-neighbour
   /// matching is trusted only where the nearest is clearly nearest.
