@@ -256,7 +256,8 @@ TEST_CASE("PD switching next to a multiplier e^36 gives the doubled orbit of tra
     const Orbit& o = d.points[i].orbit;
     CHECK(o.T == doctest::Approx(4 * M_PI).epsilon(1e-8));  // twice the period 2π
     const Vec v = CircleWithStiffStates::mixing().transpose() * o.U.col(0);
-    // Superconvergent collocation at mesh points: the radius to the mission's 1e-6.
+    // Superconvergent collocation at mesh points: the radius to 1e-6 absolute (it goes to 0 at
+    // the PD point, where no relative claim can hold).
     CHECK(std::hypot(v[2], v[3]) == doctest::Approx(std::sqrt(o.p - 0.25)).epsilon(1e-6));
     CHECK(std::abs(v[4]) < 1e-8);  // z stays 0: the e^36 direction was not excited
   }
