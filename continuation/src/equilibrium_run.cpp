@@ -165,6 +165,7 @@ EquilibriumRun run_equilibria(const EquilibriumProblem& prob, const Settings& s,
     }
     run.complete = run.complete && br.complete;
     run.branches.push_back(std::move(br));
+    if (observer.on_branch_done) observer.on_branch_done(run.branches.back());
   }
   return run;
 }

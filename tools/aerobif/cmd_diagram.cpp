@@ -1,7 +1,5 @@
 #include "aerobif/cmd_diagram.hpp"
 
-#include <atomic>
-#include <csignal>
 #include <fmt/format.h>
 
 #include <cont/equilibrium_run.hpp>
@@ -14,15 +12,13 @@
 #include "aerobif/progress.hpp"
 #include "aerobif/restart.hpp"
 #include "aerobif/run_directory.hpp"
+#include "aerobif/stop_signals.hpp"
 
 namespace aerobif {
 namespace {
 
 /// The equilibrium continuer's stop reason at its point budget (it marks that end complete).
 constexpr const char* kMaxPointsReached = "max_points reached";
-
-std::atomic<bool> g_interrupted{false};
-extern "C" void on_sigint(int) { g_interrupted = true; }
 
 std::string describe(const cont::SpecialPoint& sp, const std::string& pname, int branch,
                      const ModelInstance* model = nullptr) {
@@ -106,10 +102,28 @@ int run_diagram(const DiagramOptions& opt) {
 
   // The input is sound: from here on results are written as they come.
   const std::string out = opt.out_dir.empty() ? "runs/" + spec.name : opt.out_dir;
-  RunDirectory dir(out, spec, model, free);
+  RunDirectory dir(out, spec, model, free, opt.force, opt.argv);
   dir.write_manifest(opt.argv);
   Progress progress(opt.quiet);
-  std::signal(SIGINT, on_sigint);
+  const StopSignals stop_signals;  // Ctrl-C, SIGTERM, SIGHUP: stop at the next point, "partial"
+  std::vector<std::string> warnings;
+  bool complete = true;
+  // Each branch is published as it ends: diagram.json says "running" and holds the ended ones.
+  std::vector<cont::Branch> ended;
+  auto end_branch = [&](const cont::Branch& br) {
+    dir.finish_branch(br);
+    if (!br.complete) {
+      warnings.push_back(fmt::format("branch {} stopped early: {}", br.id, br.stop_reason));
+      complete = false;
+    } else if (br.stop_reason == kMaxPointsReached) {
+      // The continuer counts it a regular end; it is not one: the branch goes on past its last point.
+      warnings.push_back(fmt::format("branch {} stopped early: {} (raise continuation.max_points or ds_max)",
+                                     br.id, br.stop_reason));
+      complete = false;
+    }
+    ended.push_back(br);
+    dir.write_results(ended, {}, RunStatus::running, warnings);
+  };
   cont::Labeler labels;
   if (restart)
     for (const auto& [type, ordinal] : restart->used_labels) labels.reserve(type, ordinal);
@@ -124,37 +138,23 @@ int run_diagram(const DiagramOptions& opt) {
     dir.log(line);
     progress.message(line);
   };
-  observer.interrupted = [] { return g_interrupted.load(); };
+  observer.interrupted = [] { return stop_requested(); };
+  observer.on_branch_done = end_branch;
   cont::EquilibriumRun run;
   for (const cont::BranchStart& start : eq_starts) {
     cont::EquilibriumRun part =
         cont::run_equilibria(prob, settings, labels, start, static_cast<int>(run.branches.size()) + 1, observer);
     run.complete = run.complete && part.complete;
     for (auto& br : part.branches) run.branches.push_back(std::move(br));
-    if (g_interrupted) break;
+    if (stop_requested()) break;
   }
   progress.finish();
-  std::signal(SIGINT, SIG_DFL);
-
-  std::vector<std::string> warnings;
-  for (const cont::Branch& br : run.branches) {
-    dir.finish_branch(br);
-    if (!br.complete)
-      warnings.push_back(fmt::format("branch {} stopped early: {}", br.id, br.stop_reason));
-    else if (br.stop_reason == kMaxPointsReached) {
-      // The continuer counts it a regular end; it is not one: the branch goes on past its last point.
-      warnings.push_back(fmt::format("branch {} stopped early: {} (raise continuation.max_points or ds_max)",
-                                     br.id, br.stop_reason));
-      run.complete = false;
-    }
-  }
-  std::vector<cont::po::PeriodicBranch> lcos;
-  dir.write_results(run.branches, lcos, run.complete, warnings);
+  complete = complete && run.complete;
 
   // LCO branches from every Hopf point (or from the restart's HB or orbit).
-  bool complete = run.complete;
+  std::vector<cont::po::PeriodicBranch> lcos;
   const bool restart_lco = restart && restart->kind != RestartPoint::Kind::equilibrium;
-  if ((spec.periodic.enabled || restart_lco) && !g_interrupted) {
+  if ((spec.periodic.enabled || restart_lco) && !stop_requested()) {
     LcoObserver lobs;
     lobs.on_point = [&](const cont::po::PeriodicBranch& br) {
       dir.stream_periodic(br);
@@ -167,9 +167,13 @@ int run_diagram(const DiagramOptions& opt) {
       dir.log(line);
       progress.message(line);
     };
-    lobs.on_branch_done = [&](const cont::po::PeriodicBranch& br) { dir.finish_periodic(br); };
-    lobs.interrupted = [] { return g_interrupted.load(); };
-    std::signal(SIGINT, on_sigint);
+    std::vector<cont::po::PeriodicBranch> lcos_ended;
+    lobs.on_branch_done = [&](const cont::po::PeriodicBranch& br) {
+      dir.finish_periodic(br);
+      lcos_ended.push_back(br);
+      dir.write_results(run.branches, lcos_ended, RunStatus::running, warnings);
+    };
+    lobs.interrupted = [] { return stop_requested(); };
     const int first_id = static_cast<int>(run.branches.size()) + 1;
     try {
       std::vector<HopfSeed> seeds = hopf_seeds(run.branches);
@@ -190,7 +194,6 @@ int run_diagram(const DiagramOptions& opt) {
       warnings.push_back(fmt::format("no LCO branch: {}", e.what()));
       complete = false;
     }
-    std::signal(SIGINT, SIG_DFL);
     progress.finish();
     for (const auto& br : lcos) {
       if (!br.complete) {
@@ -199,8 +202,14 @@ int run_diagram(const DiagramOptions& opt) {
       }
       for (const auto& w : br.warnings) warnings.push_back(fmt::format("LCO branch {} (from {}): {}", br.id, br.from, w));
     }
-    dir.write_results(run.branches, lcos, complete, warnings);
   }
+  if (stop_requested()) {
+    warnings.push_back(fmt::format("interrupted by {}: the run directory holds the branches computed so far "
+                                   "(restart from a label with --from)",
+                                   stop_signal_name()));
+    complete = false;
+  }
+  dir.write_results(run.branches, lcos, complete ? RunStatus::complete : RunStatus::partial, warnings);
 
   if (!opt.quiet) {
     fmt::print("{} equilibrium branch{} of {} in {}\n", run.branches.size(),

@@ -13,6 +13,7 @@ struct DiagramOptions {
   std::string from;                  ///< --from RUN_DIR/LABEL: restart from a labelled point
   bool quiet = false;
   bool plot = true;
+  bool force = false;                ///< --force: replace same-named files in a directory not aerobif's
   std::vector<std::string> argv;     ///< the command line, for manifest.toml
 };
 

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fmt/format.h>
+#include <sstream>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <numbers>
@@ -15,6 +16,7 @@
 #include "aerobif/input_error.hpp"
 #include "aerobif/model_registry.hpp"
 #include "aerobif/plotting.hpp"
+#include "aerobif/run_directory_lock.hpp"
 #include "aerobif/version.hpp"
 #include "models/hgw/linear_flutter.hpp"
 
@@ -108,11 +110,10 @@ int run_flutter(const FlutterOptions& opt) {
 
   // The input is sound: from here on results are written.
   const fs::path dir = opt.out_dir.empty() ? fs::path("runs") / (spec.name + "-flutter") : fs::path(opt.out_dir);
-  fs::create_directories(dir);
-  for (const char* f : {"vg.csv", "flutter.json", "vg.png", "vg.svg", "vf.png", "vf.svg"}) fs::remove(dir / f);
-
+  const RunDirectoryLock lock(dir, {{"vg.csv", "flutter.json", "vg.png", "vg.svg", "vf.png", "vf.svg"}, {}},
+                              opt.force, "--out", joined_command(opt.argv));
   {
-    std::ofstream csv(dir / "vg.csv");
+    std::ostringstream csv;
     csv << (kmethod ? "k" : "V");
     for (std::size_t i = 1; i <= sweep.modes.size(); ++i)
       csv << fmt::format(",mode{0}_V,mode{0}_g,mode{0}_f_hz,mode{0}_omega", i);
@@ -124,6 +125,7 @@ int run_flutter(const FlutterOptions& opt) {
                            md.omega[j]);
       csv << '\n';
     }
+    write_atomically(dir / "vg.csv", csv.str());
   }
   json doc;
   doc["case"] = spec.name;

@@ -25,6 +25,7 @@ struct FlutterOptions {
   std::string method = "state_space";  ///< "state_space" | "k"
   std::string units;             ///< "" = the case's [plot] units; "si" | "imperial"
   bool quiet = false;
+  bool force = false;  ///< --force: replace same-named files in a directory not aerobif's
   bool plot = true;
   std::vector<std::string> argv;
 };

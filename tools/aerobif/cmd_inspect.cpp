@@ -7,6 +7,7 @@
 
 #include "aerobif/input_error.hpp"
 #include "aerobif/plotting.hpp"
+#include "aerobif/run_directory_lock.hpp"
 
 namespace aerobif {
 namespace fs = std::filesystem;
@@ -21,6 +22,18 @@ nlohmann::json read_diagram(const std::string& run_dir) {
   } catch (const nlohmann::json::exception& e) {
     throw InputError(path.string(), "-", fmt::format("unreadable JSON: {}", e.what()));
   }
+}
+
+/// What a run's "status" means for its reader; "" for a complete run. "running" is told apart by
+/// the directory's lock: held by a live process, or left by one that was killed or crashed.
+std::string status_note(const nlohmann::json& doc, const std::string& run_dir) {
+  const std::string st = doc.value("status", "partial");
+  if (st == "complete") return "";
+  if (st == "running")
+    return run_in_progress(run_dir)
+               ? "(run still going: what is listed is from the branches that have ended)"
+               : "(run ended without finishing, killed or crashed: what is listed is from the branches that had ended)";
+  return fmt::format("({} run)", st);
 }
 
 /// A sweep directory (sweep.json, no diagram.json): `aerobif sweep` wrote it.
@@ -52,7 +65,7 @@ int list_sweep(const std::string& run_dir) {
     for (const auto& m : doc["members"]) list(m.at("curves"), std::to_string(m.at("index").get<int>()));
   else
     list(doc.at("curves"), "-");
-  if (doc.value("status", "") != "complete") fmt::print("({} run)\n", doc.value("status", "partial"));
+  if (const std::string note = status_note(doc, run_dir); !note.empty()) fmt::print("{}\n", note);
   return exit_ok;
 }
 
@@ -74,7 +87,7 @@ int run_list(const std::string& run_dir) {
                  num("omega"), num("l1"), sp.value("located", ""),
                  sp.contains("criticality") ? " " + sp["criticality"].get<std::string>() : "");
     }
-  if (doc.value("status", "") == "partial") fmt::print("(partial run)\n");
+  if (const std::string note = status_note(doc, run_dir); !note.empty()) fmt::print("{}\n", note);
   return exit_ok;
 }
 

@@ -1,9 +1,7 @@
 // `aerobif optimize`: see cmd_optimize.hpp.
 #include "aerobif/cmd_optimize.hpp"
 
-#include <atomic>
 #include <chrono>
-#include <csignal>
 #include <filesystem>
 #include <fmt/format.h>
 #include <fstream>
@@ -21,6 +19,8 @@
 #include "aerobif/plotting.hpp"
 #include "aerobif/progress.hpp"
 #include "aerobif/run_directory.hpp"
+#include "aerobif/run_directory_lock.hpp"
+#include "aerobif/stop_signals.hpp"
 #include "aerobif/version.hpp"
 
 namespace aerobif {
@@ -28,8 +28,6 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-std::atomic<bool> g_interrupted{false};
-extern "C" void optimize_on_sigint(int) { g_interrupted = true; }  // C linkage: a unique name
 
 std::string csv_number(double v) { return std::isfinite(v) ? fmt::format("{:.17g}", v) : ""; }
 
@@ -110,9 +108,10 @@ int run_optimize(const OptimizeOptions& opt) {
 
   // The input is sound: from here on results are written as they come.
   const fs::path dir = opt.out_dir.empty() ? fs::path("runs") / (spec.name + "-optimize") : fs::path(opt.out_dir);
-  fs::create_directories(dir);
-  for (const char* f : {"history.csv", "optimize.json", "optimize.png", "optimize.svg", "manifest.toml"})
-    fs::remove(dir / f);
+  // optimize.json is written once, at the end: while it is absent the run is going or was killed
+  // (history.csv holds every evaluation so far).
+  const RunDirectoryLock lock(dir, {{"history.csv", "optimize.json", "optimize.png", "optimize.svg", "manifest.toml"}, {}},
+                              opt.force, "--out", joined_command(opt.argv));
   {
     std::ostringstream m;
     m << "# Resolved case written by aerobif " << version() << " on " << now_iso() << "\n# source: " << spec.path
@@ -125,7 +124,7 @@ int run_optimize(const OptimizeOptions& opt) {
     m << root << "\n";
     write_atomically(dir / "manifest.toml", m.str());
   }
-  std::ofstream csv(dir / "history.csv");
+  OutputFile csv(dir / "history.csv");
   csv << "evaluation,iteration";
   for (const auto& n : design.names()) csv << ',' << n;
   csv << ",flutter,omega,l1,cost,objective";
@@ -149,15 +148,15 @@ int run_optimize(const OptimizeOptions& opt) {
     progress.update(fmt::format("evaluation {}: {}: {} = {:.8g} {}", ev.index, design_text(design, ev.theta), fp,
                                 ev.flutter, fu));
   };
-  g_interrupted = false;
-  design.interrupted = [] { return g_interrupted.load(); };
-  std::signal(SIGINT, optimize_on_sigint);
+  const StopSignals stop_signals;  // Ctrl-C, SIGTERM, SIGHUP: stop after this evaluation, "partial"
+  design.interrupted = [] { return stop_requested(); };
   const OptimizeOutcome out = os.method == "ipopt" ? run_ipopt(design, os) : run_nlopt(design, os);
-  std::signal(SIGINT, SIG_DFL);
   progress.finish();
 
   DesignEvaluation& fin = design.evaluate(out.x);
   if (fin.ok) design.gradients(fin);  // sensitivities at the result, for the report
+  design.on_evaluation = nullptr;
+  csv.close();
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const bool complete = out.converged && fin.ok && fin.feasible;
 

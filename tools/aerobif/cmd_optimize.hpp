@@ -25,6 +25,7 @@ struct OptimizeOptions {
   std::string out_dir;           ///< "" = runs/<case name>-optimize
   std::vector<std::string> set;  ///< --set NAME=VALUE
   bool quiet = false;
+  bool force = false;  ///< --force: replace same-named files in a directory not aerobif's
   bool plot = true;
   std::vector<std::string> argv;  ///< the command line, for optimize.json and manifest.toml
 };

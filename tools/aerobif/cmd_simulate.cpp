@@ -5,10 +5,8 @@
 #include "aerobif/output_files.hpp"
 
 #include <Eigen/LU>
-#include <atomic>
 #include <chrono>
 #include <cmath>
-#include <csignal>
 #include <ctime>
 #include <filesystem>
 #include <fmt/format.h>
@@ -26,6 +24,8 @@
 #include "aerobif/model_registry.hpp"
 #include "aerobif/plotting.hpp"
 #include "aerobif/progress.hpp"
+#include "aerobif/run_directory_lock.hpp"
+#include "aerobif/stop_signals.hpp"
 #include "aerobif/version.hpp"
 
 namespace aerobif {
@@ -33,8 +33,6 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-std::atomic<bool> g_interrupted{false};
-extern "C" void on_sigint_simulate(int) { g_interrupted = true; }
 
 /// Samples kept in memory for the settled analysis (the CSV has them all): the most recent ones.
 constexpr std::size_t kMaxHistory = 1'000'000;
@@ -285,12 +283,13 @@ int run_simulate(const SimulateOptions& opt) {
 
   // The input is sound: from here on results are written as they come.
   const fs::path dir = opt.out_dir.empty() ? fs::path("runs") / (spec.name + "-simulate") : fs::path(opt.out_dir);
-  fs::create_directories(dir);
-  for (const char* f : {"simulation.csv", "simulation.json", "simulation.png", "simulation.svg", "manifest.toml"})
-    fs::remove(dir / f);
+  // simulation.json is written once, at the end: while it is absent the run is going or was killed.
+  const RunDirectoryLock lock(dir, {{"simulation.csv", "simulation.json", "simulation.png", "simulation.svg",
+                                     "manifest.toml"}, {}},
+                              opt.force, "--out", joined_command(opt.argv));
   write_manifest(dir, spec, model, io.dt_output, opt.argv);
 
-  std::ofstream csv(dir / "simulation.csv");
+  OutputFile csv(dir / "simulation.csv");
   csv << 't';
   for (const auto& s : model.state_names) csv << ',' << s;
   for (const auto& m : model.monitor_names) csv << ',' << m;
@@ -298,8 +297,7 @@ int run_simulate(const SimulateOptions& opt) {
   History history(static_cast<std::size_t>(n + n_mon));
   cont::Vec row(n + n_mon), mon, u(n);
   Progress progress(opt.quiet);
-  g_interrupted = false;
-  std::signal(SIGINT, on_sigint_simulate);
+  const StopSignals stop_signals;  // Ctrl-C, SIGTERM, SIGHUP: stop at the next sample, "partial"
   const auto observer = [&](double t, cont::CVecRef state) {
     u = state;
     model.monitors(u, model.params, mon);
@@ -312,13 +310,12 @@ int run_simulate(const SimulateOptions& opt) {
     history.push(t, row);
     progress.update(fmt::format("t = {:.6g} of {:.6g}{} ({:.0f} %)", t, io.t_end,
                                 tunit == "-" ? "" : " " + tunit, 100.0 * t / io.t_end));
-    return !g_interrupted.load();
+    return !stop_requested();
   };
   const auto t0 = std::chrono::steady_clock::now();
   const cont::IntegrateResult res = cont::integrate(*model.system, start.u0, model.params, io, observer);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   progress.finish();
-  std::signal(SIGINT, SIG_DFL);
   csv.close();
 
   // What the motion settled to (over the samples computed, also after a failure).
@@ -333,7 +330,9 @@ int run_simulate(const SimulateOptions& opt) {
   std::vector<std::string> warnings;
   const bool complete = res.ok();
   if (!complete) {
-    const std::string why = res.status == cont::IntegrateStatus::stopped && g_interrupted ? "interrupted" : res.message;
+    const std::string why = res.status == cont::IntegrateStatus::stopped && stop_requested()
+                                ? fmt::format("interrupted by {}", stop_signal_name())
+                                : res.message;
     warnings.push_back(fmt::format("integration stopped early at t = {:.10g} of {:.10g} ({}): {}",
                                    res.t_reached, io.t_end, cont::to_string(res.status), why));
   }

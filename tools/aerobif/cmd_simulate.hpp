@@ -20,6 +20,7 @@ struct SimulateOptions {
   std::string out_dir;           ///< "" = runs/<case name>-simulate
   std::vector<std::string> set;  ///< --set NAME=VALUE
   bool quiet = false;
+  bool force = false;  ///< --force: replace same-named files in a directory not aerobif's
   bool plot = true;
   std::vector<std::string> argv;  ///< the command line, for manifest.toml
 };

@@ -9,7 +9,6 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
-#include <csignal>
 #include <fmt/format.h>
 #include <mutex>
 #include <nlohmann/json.hpp>
@@ -23,6 +22,8 @@
 #include "aerobif/output_files.hpp"
 #include "aerobif/plotting.hpp"
 #include "aerobif/progress.hpp"
+#include "aerobif/run_directory_lock.hpp"
+#include "aerobif/stop_signals.hpp"
 #include "aerobif/run_directory.hpp"
 #include "aerobif/sweep_run.hpp"
 #include "aerobif/version.hpp"
@@ -33,8 +34,6 @@ using nlohmann::json;
 
 namespace {
 
-std::atomic<bool> g_interrupted{false};
-extern "C" void on_sigint_sweep(int) { g_interrupted = true; }
 
 std::string known_params(const ModelInstance& m) {
   std::string s;
@@ -146,6 +145,7 @@ struct SweepJob {
   bool family = false;
   fs::path dir;
   std::vector<double> elapsed;  ///< seconds per member
+  bool ended = false;           ///< every worker has returned: the status is final
 };
 
 void write_sweep_json(const SweepJob& job) {
@@ -172,7 +172,7 @@ void write_sweep_json(const SweepJob& job) {
     complete = complete && mem.complete && !mem.failed;
     running = running || mem.state != "done";
   }
-  doc["status"] = running ? "running" : complete ? "complete" : "partial";
+  doc["status"] = running && !job.ended ? "running" : complete && !running ? "complete" : "partial";
   doc["warnings"] = warnings;
   if (job.family) {
     json fam = json::object();
@@ -302,12 +302,6 @@ SweepJob prepare(const SweepOptions& opt) {
   return job;
 }
 
-void clear_outputs(const fs::path& dir) {
-  fs::create_directories(dir);
-  for (const char* f : {"sweep.json", "sweep.png", "sweep.svg", "manifest.toml", "log.txt"}) fs::remove(dir / f);
-  for (const char* d : {"curves", "diagrams", "members"}) fs::remove_all(dir / d);
-}
-
 std::string describe_curve(const cont::Curve& c, const SweepMember& m) {
   const std::string& na = m.model.param_names[m.pa];
   const std::string& nb = m.model.param_names[m.pb];
@@ -337,9 +331,11 @@ int run_sweep(const SweepOptions& opt) {
   SweepJob job = prepare(opt);
 
   // The input is sound: from here on results are written as they come.
-  clear_outputs(job.dir);
+  const RunDirectoryLock dir_lock(job.dir, {{"sweep.json", "sweep.png", "sweep.svg", "manifest.toml", "log.txt"},
+                                            {"curves", "diagrams", "members"}},
+                                  opt.force, "--out", joined_command(opt.argv));
   write_manifest(job, opt.argv);
-  std::ofstream log(job.dir / "log.txt");
+  OutputFile log(job.dir / "log.txt");
   std::mutex lock;  // the members' results, sweep.json, the log and the terminal
   Progress progress(opt.quiet);
   auto prefix = [&](const SweepMember& m) {
@@ -361,7 +357,11 @@ int run_sweep(const SweepOptions& opt) {
     change();
     write_sweep_json(job);
   };
-  obs.interrupted = [] { return g_interrupted.load(); };
+  // A result that cannot be written (a full disk) ends the whole sweep: the first such error is
+  // raised again once the workers have returned.
+  std::exception_ptr output_error;
+  std::atomic<bool> output_failed{false};
+  obs.interrupted = [&] { return stop_requested() || output_failed.load(); };
 
   int jobs = opt.jobs > 0 ? opt.jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   jobs = std::min<int>(jobs, static_cast<int>(job.members.size()));
@@ -375,6 +375,11 @@ int run_sweep(const SweepOptions& opt) {
       obs.commit([&] { m.state = "running"; });
       try {
         run_member(m, opt.argv, obs);
+      } catch (const OutputError&) {
+        std::lock_guard<std::mutex> g(lock);
+        if (!output_error) output_error = std::current_exception();
+        output_failed = true;
+        return;
       } catch (const std::exception& e) {
         obs.commit([&] {
           m.failed = true;
@@ -391,16 +396,19 @@ int run_sweep(const SweepOptions& opt) {
         obs.message(m, fmt::format("done: {} curve{} in {:.1f} s", m.curves.size(), m.curves.size() == 1 ? "" : "s", seconds));
     }
   };
-  std::signal(SIGINT, on_sigint_sweep);
-  if (jobs <= 1) {
-    worker();
-  } else {
-    std::vector<std::thread> threads;
-    for (int k = 0; k < jobs; ++k) threads.emplace_back(worker);
-    for (auto& t : threads) t.join();
+  {
+    const StopSignals stop_signals;  // Ctrl-C, SIGTERM, SIGHUP: the members stop at their next point
+    if (jobs <= 1) {
+      worker();
+    } else {
+      std::vector<std::thread> threads;
+      for (int k = 0; k < jobs; ++k) threads.emplace_back(worker);
+      for (auto& t : threads) t.join();
+    }
   }
-  std::signal(SIGINT, SIG_DFL);
   progress.finish();
+  if (output_error) std::rethrow_exception(output_error);
+  job.ended = true;
   write_sweep_json(job);
 
   bool complete = true, failed = false;
@@ -441,7 +449,12 @@ int run_sweep(const SweepOptions& opt) {
       fmt::print("  plot: {}\n", (job.dir / "sweep.png").string());
     }
   }
+  if (stop_requested()) {
+    warnings.push_back(fmt::format("interrupted by {}: sweep.json holds the curves computed so far", stop_signal_name()));
+    complete = false;
+  }
   for (const auto& w : warnings) log << "warning: " << w << '\n';
+  log.close();
   if (failed || !complete) {
     for (const auto& w : warnings)
       if (w.rfind("no plot", 0) != 0) fmt::print(stderr, "aerobif: warning: {}\n", w);

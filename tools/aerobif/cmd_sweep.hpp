@@ -13,6 +13,7 @@ struct SweepOptions {
   std::vector<std::string> set;   ///< --set NAME=VALUE
   int jobs = 0;                   ///< family members computed at once; 0 = the number of cores
   bool quiet = false;
+  bool force = false;  ///< --force: replace same-named files in a directory not aerobif's
   bool plot = true;
   std::vector<std::string> argv;  ///< the command line, for manifest.toml
 };

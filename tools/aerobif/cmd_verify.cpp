@@ -14,15 +14,14 @@
 
 #include <Eigen/LU>
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <cmath>
-#include <csignal>
 #include <filesystem>
 #include <fmt/format.h>
 #include <fstream>
 #include <limits>
 #include <nlohmann/json.hpp>
+#include <sstream>
 #include <numbers>
 #include <optional>
 
@@ -36,6 +35,8 @@
 #include "aerobif/model_registry.hpp"
 #include "aerobif/plotting.hpp"
 #include "aerobif/progress.hpp"
+#include "aerobif/run_directory_lock.hpp"
+#include "aerobif/stop_signals.hpp"
 #include "aerobif/version.hpp"
 
 namespace aerobif {
@@ -61,8 +62,6 @@ constexpr const char* kUnknownStability =
 /// Step budget of the integrator: this many steps per shortest oscillation period of the diagram.
 constexpr long kStepsPerPeriod = 5000;
 
-std::atomic<bool> g_interrupted{false};
-extern "C" void on_sigint_verify(int) { g_interrupted = true; }
 
 json num(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
 double num_of(const json& j) { return j.is_number() ? j.get<double>() : kNaN; }
@@ -522,7 +521,7 @@ RunOutput integrate_run(const RunSetup& setup, const Context& c, const Integrati
   r.setup = setup;
   const int n = c.names.n, nm = c.names.n_mon;
   r.x.assign(static_cast<std::size_t>(c.names.size()), {});
-  std::ofstream csv(dir / setup.file);
+  OutputFile csv(dir / setup.file);
   csv << 't';
   for (const auto& s : c.names.all) csv << ',' << s;
   csv << '\n';
@@ -556,7 +555,7 @@ RunOutput integrate_run(const RunSetup& setup, const Context& c, const Integrati
     fmt::format_to(std::back_inserter(line), "{:.15g}", t);
     for (int i = 0; i < row.size(); ++i) fmt::format_to(std::back_inserter(line), ",{:.15g}", row[i]);
     line.push_back('\n');
-    csv.write(line.data(), static_cast<std::streamsize>(line.size()));
+    csv.stream().write(line.data(), static_cast<std::streamsize>(line.size()));
     if (++unflushed >= kSamplesPerPeriod) {
       csv.flush();
       unflushed = 0;
@@ -570,7 +569,7 @@ RunOutput integrate_run(const RunSetup& setup, const Context& c, const Integrati
       r.t_escape = t;
       return false;
     }
-    return !g_interrupted.load();
+    return !stop_requested();
   };
   const auto t0 = std::chrono::steady_clock::now();
   double t = 0.0;
@@ -611,7 +610,7 @@ RunOutput integrate_run(const RunSetup& setup, const Context& c, const Integrati
     t = res.t_reached;
     u = res.u_final;
   }
-  csv.flush();
+  csv.close();
   if (r.status != cont::IntegrateStatus::complete || r.settled.empty()) analyse(r, c, plan);  // what was computed
   r.wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return r;
@@ -1002,7 +1001,7 @@ json phase_states(const Context& c, const cont::Vec& p2p) {
 }
 
 void write_orbit_csv(const fs::path& file, const SampledOrbit& so, const Context& c) {
-  std::ofstream out(file);
+  std::ostringstream out;
   out << 't';
   for (const auto& s : c.names.all) out << ',' << s;
   out << '\n';
@@ -1011,6 +1010,7 @@ void write_orbit_csv(const fs::path& file, const SampledOrbit& so, const Context
     for (int i = 0; i < so.samples.rows(); ++i) out << fmt::format(",{:.15g}", so.samples(i, k));
     out << '\n';
   }
+  write_atomically(file, out.str());
 }
 
 /// "b = 2.5" with the unit when there is one.
@@ -1311,22 +1311,20 @@ int run_verify(const VerifyOptions& opt) {
   const fs::path dir = !opt.out_dir.empty() ? fs::path(opt.out_dir)
                        : by_branch          ? fs::path(c.run_dir) / fmt::format("verify-b{}-p{}", opt.branch, opt.p)
                                             : fs::path(c.run_dir) / ("verify-" + label);
-  fs::create_directories(dir);
-  for (const char* f : {"history.csv", "history-inside.csv", "history-outside.csv", "orbit.csv", "verify.json",
-                        "verify.png", "verify.svg"})
-    fs::remove(dir / f);
+  // verify.json is written once, at the end: while it is absent the run is going or was killed.
+  const RunDirectoryLock lock(dir, {{"history.csv", "history-inside.csv", "history-outside.csv", "orbit.csv",
+                                     "verify.json", "verify.png", "verify.svg"}, {}},
+                              opt.force, "--out", joined_command(opt.argv));
   if (sampled) write_orbit_csv(dir / "orbit.csv", *sampled, c);
 
   Progress progress(opt.quiet);
-  g_interrupted = false;
-  std::signal(SIGINT, on_sigint_verify);
+  const StopSignals stop_signals;  // Ctrl-C, SIGTERM, SIGHUP: stop at the next sample, "partial"
   std::vector<RunOutput> runs;
   for (const RunSetup& s : setups) {
     runs.push_back(integrate_run(s, c, plan, dir, progress, what));
-    if (g_interrupted) break;
+    if (stop_requested()) break;
   }
   progress.finish();
-  std::signal(SIGINT, SIG_DFL);
 
   // ---- analysis ----
   std::vector<std::string> warnings;
@@ -1711,7 +1709,7 @@ int run_verify(const VerifyOptions& opt) {
   const bool answered_early = left_orbit && runs.size() == setups.size();
   if (!complete && verdict != "incomplete" && !answered_early) {
     verdict = "incomplete";
-    verdict_text = g_interrupted ? "interrupted" : "a run did not finish";
+    verdict_text = stop_requested() ? fmt::format("interrupted by {}", stop_signal_name()) : "a run did not finish";
   }
   doc["verdict"] = {{"result", verdict}, {"text", verdict_text}};
   doc["phase"] = phase_states(c, ref_p2p);

@@ -64,6 +64,7 @@ struct VerifyOptions {
   double atol = 1e-12;    ///< CVODE absolute tolerance
   std::string out_dir;    ///< "" = RUN_DIR/verify-LABEL or RUN_DIR/verify-bID-pVALUE
   bool quiet = false;
+  bool force = false;  ///< --force: replace same-named files in a directory not aerobif's
   bool plot = true;
   std::vector<std::string> argv;  ///< the command line, for verify.json
 };

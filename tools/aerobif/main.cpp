@@ -8,7 +8,9 @@
 //   aerobif cfd CASE.toml [--out DIR] [--set cfd.KEY=VALUE ...] [--restart] [--quiet]
 //   aerobif list RUN_DIR
 //   aerobif plot RUN_DIR [--measure NAME] [--units si|imperial]
-// Exit codes: 0 complete, 1 internal error, 2 bad input, 3 partial result.
+// Exit codes (README "Exit codes"): 0 complete, 1 failed (an internal error, or a result file that
+// could not be written: the message names it), 2 bad input, 3 partial result (stopped early,
+// interrupted by SIGINT/SIGTERM/SIGHUP, or warnings that leave the answer incomplete).
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
@@ -21,6 +23,7 @@
 #include "aerobif/cmd_flutter.hpp"  // flutter
 #include "aerobif/cmd_verify.hpp"
 #include "aerobif/input_error.hpp"
+#include "aerobif/output_stream.hpp"
 #include "aerobif/version.hpp"
 
 int main(int argc, char** argv) {
@@ -44,6 +47,8 @@ int main(int argc, char** argv) {
   dg->add_option("--from", diagram.from,
                  "restart from a labelled point of an earlier run, RUN_DIR/LABEL (e.g. runs/hgw-fig7a/HB1: "
                  "its LCO branch; LPC1: that LCO branch both ways; UZ1 on equilibria: both ways)");
+  const char* force_help = "replace same-named files in a directory that shows no sign of an earlier aerobif run";
+  dg->add_flag("--force", diagram.force, force_help);
   dg->add_flag("--quiet,-q", diagram.quiet, "no progress and no summary on the terminal");
   bool no_plot = false;
   dg->add_flag("--no-plot", no_plot, "write the data only, no diagram.png/svg");
@@ -59,6 +64,7 @@ int main(int argc, char** argv) {
   sm->add_option("--set", simulate.set,
                  "override NAME=VALUE: a model parameter (e.g. V=20) or a dotted case-file key "
                  "(e.g. simulate.t_end=100); repeatable");
+  sm->add_flag("--force", simulate.force, force_help);
   sm->add_flag("--quiet,-q", simulate.quiet, "no progress and no summary on the terminal");
   bool sim_no_plot = false;
   sm->add_flag("--no-plot", sim_no_plot, "write the data only, no simulation.png/svg");
@@ -78,6 +84,7 @@ int main(int argc, char** argv) {
   fl->add_option("--method", flutter.method, "state_space (linearised model of the case) | k (Theodorsen k-method)")
       ->default_val("state_space");
   fl->add_option("--units", flutter.units, "plot speeds in si (m/s) or imperial (ft/s); default the case's [plot] units");
+  fl->add_flag("--force", flutter.force, force_help);
   fl->add_flag("--quiet,-q", flutter.quiet, "no summary on the terminal");
   bool fl_no_plot = false;
   fl->add_flag("--no-plot", fl_no_plot, "write the data only, no vg/vf png/svg");
@@ -103,6 +110,7 @@ int main(int argc, char** argv) {
   vf->add_option("--rtol", verify.rtol, "CVODE relative tolerance (default 1e-10)");
   vf->add_option("--atol", verify.atol, "CVODE absolute tolerance (default 1e-12)");
   vf->add_option("--out", verify.out_dir, "output directory (default RUN_DIR/verify-LABEL or RUN_DIR/verify-bID-pVALUE)");
+  vf->add_flag("--force", verify.force, force_help);
   vf->add_flag("--quiet,-q", verify.quiet, "no progress and no summary on the terminal");
   bool vf_no_plot = false;
   vf->add_flag("--no-plot", vf_no_plot, "write the data only, no verify.png/svg");
@@ -119,6 +127,7 @@ int main(int argc, char** argv) {
   sw->add_option("--set", sweep.set, "override NAME=VALUE: a model parameter or a dotted key (e.g. sweep.ds_max=0.5)");
   sw->add_option("--jobs,-j", sweep.jobs, "family members computed at once (default: the number of cores)")
       ->check(CLI::PositiveNumber);
+  sw->add_flag("--force", sweep.force, force_help);
   sw->add_flag("--quiet,-q", sweep.quiet, "no progress and no summary on the terminal");
   bool sw_no_plot = false;
   sw->add_flag("--no-plot", sw_no_plot, "write the data only, no sweep.png/svg");
@@ -135,6 +144,7 @@ int main(int argc, char** argv) {
   op->add_option("--out", optimize.out_dir, "output directory (default: runs/<case name>-optimize)");
   op->add_option("--set", optimize.set,
                  "override NAME=VALUE: a model parameter or a dotted key (e.g. optimize.method=ipopt)");
+  op->add_flag("--force", optimize.force, force_help);
   op->add_flag("--quiet,-q", optimize.quiet, "no progress and no summary on the terminal");
   bool op_no_plot = false;
   op->add_flag("--no-plot", op_no_plot, "write the data only, no optimize.png/svg");
@@ -205,6 +215,11 @@ int main(int argc, char** argv) {
   } catch (const InputError& e) {
     fmt::print(stderr, "{}\n", e.what());
     return exit_bad_input;
+  } catch (const OutputError& e) {
+    // A full disk, a quota, an I/O error: not a bug, and never a success. What had been written
+    // stays; the run's JSON says "running" (or is absent) unless its final write went through.
+    fmt::print(stderr, "aerobif: {}\n", e.what());
+    return exit_internal;
   } catch (const std::exception& e) {
     fmt::print(stderr, "aerobif: internal error: {}\n", e.what());
     return exit_internal;

@@ -1,4 +1,5 @@
-// Small helpers every command uses to write its results: JSON numbers, timestamps, atomic files.
+// Small helpers every command uses to write its results: JSON numbers, timestamps (and, from
+// output_stream.hpp, checked atomic files).
 #pragma once
 #include <filesystem>
 #include <nlohmann/json.hpp>
@@ -6,6 +7,8 @@
 #include <vector>
 
 #include <cont/types.hpp>
+
+#include "aerobif/output_stream.hpp"  // write_atomically, OutputFile
 
 namespace aerobif {
 
@@ -15,8 +18,6 @@ nlohmann::json number_or_null(double v);
 nlohmann::json vec_json(const cont::Vec& v);
 /// The current UTC time, ISO 8601 ("2026-12-13T21:00:00Z").
 std::string now_iso();
-/// Writes via a temporary file and rename, so a reader never sees a half-written result.
-void write_atomically(const std::filesystem::path& path, const std::string& text);
 
 /// "" where the Jacobian J at the equilibrium u is finite, else the reason, naming the first
 /// entry that is not ("the Jacobian is not finite at the equilibrium x = 0 (d(x')/dx = -inf)..."):

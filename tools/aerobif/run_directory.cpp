@@ -33,14 +33,27 @@ std::string branch_warning(const cont::Branch& branch, const std::string& w) {
 
 }  // namespace
 
+const char* to_string(RunStatus s) {
+  switch (s) {
+    case RunStatus::running: return "running";
+    case RunStatus::complete: return "complete";
+    case RunStatus::partial: return "partial";
+  }
+  return "partial";
+}
+
+/// Everything a diagram run writes: removed at the start of the next one.
+const RunLayout kDiagramLayout{
+    {"manifest.toml", "diagram.json", "special_points.csv", "diagram.png", "diagram.svg", "log.txt"},
+    {"branches", "orbits"},
+    {"verify-"}};  // the default homes of `aerobif verify RUN/LABEL`: they checked the old diagram
+
 RunDirectory::RunDirectory(fs::path dir, const CaseSpec& spec, const ModelInstance& model,
-                           int free_param)
-    : dir_(std::move(dir)), spec_(spec), model_(model), free_(free_param) {
-  fs::create_directories(dir_ / "branches");
-  for (const char* f : {"diagram.json", "special_points.csv", "diagram.png", "diagram.svg"})
-    fs::remove(dir_ / f);
-  for (const auto& e : fs::directory_iterator(dir_ / "branches")) fs::remove(e.path());
-  log_.open(dir_ / "log.txt");
+                           int free_param, bool force, const std::vector<std::string>& argv)
+    : lock_(dir, kDiagramLayout, force, "--out", joined_command(argv)),
+      dir_(std::move(dir)), spec_(spec), model_(model), free_(free_param) {
+  log_ = OutputFile(dir_ / "log.txt");
+  write_results({}, {}, RunStatus::running, {});
 }
 
 void RunDirectory::log(const std::string& line) {
@@ -48,11 +61,11 @@ void RunDirectory::log(const std::string& line) {
   log_.flush();
 }
 
-std::ofstream& RunDirectory::table_for(const cont::Branch& branch) {
+OutputFile& RunDirectory::table_for(const cont::Branch& branch) {
   auto& slot = tables_[branch.id];
-  if (!slot) {
-    slot = std::make_unique<std::ofstream>(dir_ / "branches" / fmt::format("{}.csv", branch.id));
-    std::ofstream& out = *slot;
+  if (!slot.is_open() && !written_.count(branch.id)) {
+    slot = OutputFile(dir_ / "branches" / fmt::format("{}.csv", branch.id));
+    OutputFile& out = slot;
     out << "step,label,type," << model_.param_names[free_] << ",arclength";
     for (const auto& s : model_.state_names) out << ',' << s;
     for (const auto& m : model_.monitor_names) out << ',' << m;
@@ -61,10 +74,10 @@ std::ofstream& RunDirectory::table_for(const cont::Branch& branch) {
     out << '\n';
     written_[branch.id] = 0;
   }
-  return *slot;
+  return slot;
 }
 
-void RunDirectory::write_row(std::ofstream& out, const cont::Branch& branch, std::size_t row) {
+void RunDirectory::write_row(OutputFile& out, const cont::Branch& branch, std::size_t row) {
   const cont::Point& pt = branch.points[row];
   out << row << ',' << pt.label << ',' << (pt.label.empty() ? "" : std::string(cont::to_string(pt.type)))
       << ',' << fmt::format("{:.15g},{:.10g}", pt.p, pt.arclength);
@@ -85,17 +98,17 @@ void RunDirectory::write_row(std::ofstream& out, const cont::Branch& branch, std
 }
 
 void RunDirectory::stream_points(const cont::Branch& branch) {
-  std::ofstream& out = table_for(branch);
+  OutputFile& out = table_for(branch);
   std::size_t& done = written_[branch.id];
   for (; done + 1 < branch.points.size(); ++done) write_row(out, branch, done);
   out.flush();
 }
 
 void RunDirectory::finish_branch(const cont::Branch& branch) {
-  std::ofstream& out = table_for(branch);
+  OutputFile& out = table_for(branch);
   std::size_t& done = written_[branch.id];
   for (; done < branch.points.size(); ++done) write_row(out, branch, done);
-  out.flush();
+  out.close();
   // What the continuer noticed but did not report as a point (a test function that jumped without
   // vanishing): said once, as the branch ends, since the commands' own lists do not carry them.
   for (const std::string& w : branch.warnings) {
@@ -105,7 +118,7 @@ void RunDirectory::finish_branch(const cont::Branch& branch) {
 }
 
 void RunDirectory::write_results(const std::vector<cont::Branch>& branches,
-                                 const std::vector<cont::po::PeriodicBranch>& periodic, bool complete,
+                                 const std::vector<cont::po::PeriodicBranch>& periodic, RunStatus status,
                                  const std::vector<std::string>& warnings) {
   const std::string& pname = model_.param_names[free_];
   json doc;
@@ -120,7 +133,7 @@ void RunDirectory::write_results(const std::vector<cont::Branch>& branches,
   doc["model"] = model_.kind;
   doc["default_measure"] = spec_.plot.measure.empty() ? model_.default_measure : spec_.plot.measure;
   doc["plot_units"] = spec_.plot.units;
-  doc["status"] = complete ? "complete" : "partial";
+  doc["status"] = to_string(status);
   // The run's list holds the equilibrium branches' warnings too (each also in its branch).
   std::vector<std::string> all_warnings = warnings;
   for (const cont::Branch& br : branches)
@@ -139,7 +152,6 @@ void RunDirectory::write_results(const std::vector<cont::Branch>& branches,
     return m;
   };
   json jbranches = json::array();
-  std::ofstream sp_csv;
   std::string sp_text = "label,type,branch,row," + pname +
                         ",located,bracket_lo,bracket_hi,omega,first_lyapunov,criticality,n_unstable,note\n";
   for (const cont::Branch& br : branches) {

@@ -1,10 +1,11 @@
 // The run directory a user gets on disk (STYLE.md §2.3):
 //   manifest.toml  diagram.json  branches/<id>.csv  special_points.csv  diagram.png/.svg  log.txt
 // Branch tables are written as points arrive (a crash or a stop loses nothing); diagram.json and
-// special_points.csv are rewritten after every branch and at the end.
+// special_points.csv are written at the start ("status": "running"), rewritten after every branch
+// (still "running") and at the end ("complete" or "partial"): a run killed in any way leaves a
+// diagram.json that says "running" and holds the branches that had ended.
 #pragma once
 #include <filesystem>
-#include <fstream>
 #include <map>
 #include <memory>
 #include <string>
@@ -15,6 +16,8 @@
 
 #include "aerobif/case_file.hpp"
 #include "aerobif/model_registry.hpp"
+#include "aerobif/output_stream.hpp"
+#include "aerobif/run_directory_lock.hpp"
 
 namespace aerobif {
 
@@ -29,11 +32,16 @@ OrbitSummary summarize_orbit(const cont::po::Orbit& orbit, const ModelInstance& 
 /// the body of manifest.toml (other commands append their own tables).
 std::string resolved_case_text(const CaseSpec& spec, const ModelInstance& model);
 
+/// What diagram.json says of the run: still going (or killed), ended, ended early.
+enum class RunStatus { running, complete, partial };
+const char* to_string(RunStatus s);
+
 class RunDirectory {
  public:
-  /// Creates `dir` (and dir/branches); clears files of an earlier run there.
+  /// Takes `dir` (RunDirectoryLock: created, locked, an earlier run's files removed unless the
+  /// directory is not aerobif's and `force` is false) and writes a "running" diagram.json.
   RunDirectory(std::filesystem::path dir, const CaseSpec& spec, const ModelInstance& model,
-               int free_param);
+               int free_param, bool force, const std::vector<std::string>& argv);
   const std::filesystem::path& path() const { return dir_; }
 
   /// Appends the rows of `branch` not yet written, except the last (which may still gain a label).
@@ -46,26 +54,27 @@ class RunDirectory {
   void finish_periodic(const cont::po::PeriodicBranch& branch);
   /// diagram.json and special_points.csv for all branches so far.
   void write_results(const std::vector<cont::Branch>& branches,
-                     const std::vector<cont::po::PeriodicBranch>& periodic, bool complete,
+                     const std::vector<cont::po::PeriodicBranch>& periodic, RunStatus status,
                      const std::vector<std::string>& warnings);
   /// manifest.toml: the case as resolved, every default filled in, tool version and date.
   void write_manifest(const std::vector<std::string>& argv);
   void log(const std::string& line);
 
  private:
-  std::ofstream& table_for(const cont::Branch& branch);
-  void write_row(std::ofstream& out, const cont::Branch& branch, std::size_t row);
-  std::ofstream& periodic_table_for(const cont::po::PeriodicBranch& branch);
-  void write_periodic_row(std::ofstream& out, const cont::po::PeriodicBranch& branch, std::size_t row);
+  OutputFile& table_for(const cont::Branch& branch);
+  void write_row(OutputFile& out, const cont::Branch& branch, std::size_t row);
+  OutputFile& periodic_table_for(const cont::po::PeriodicBranch& branch);
+  void write_periodic_row(OutputFile& out, const cont::po::PeriodicBranch& branch, std::size_t row);
   void write_orbit_file(const cont::po::PeriodicPoint& point) const;
 
+  RunDirectoryLock lock_;
   std::filesystem::path dir_;
   const CaseSpec& spec_;
   const ModelInstance& model_;
   int free_;
-  std::map<int, std::unique_ptr<std::ofstream>> tables_;
+  std::map<int, OutputFile> tables_;
   std::map<int, std::size_t> written_;
-  std::ofstream log_;
+  OutputFile log_;
 };
 
 }  // namespace aerobif

@@ -1,5 +1,6 @@
 // The periodic-branch part of the run directory: tables, orbit files.
 #include <fmt/format.h>
+#include <sstream>
 
 #include "aerobif/run_directory.hpp"
 
@@ -30,11 +31,11 @@ OrbitSummary summarize_orbit(const cont::po::Orbit& orbit, const ModelInstance& 
   return out;
 }
 
-std::ofstream& RunDirectory::periodic_table_for(const cont::po::PeriodicBranch& branch) {
+OutputFile& RunDirectory::periodic_table_for(const cont::po::PeriodicBranch& branch) {
   auto& slot = tables_[branch.id];
-  if (!slot) {
-    slot = std::make_unique<std::ofstream>(dir_ / "branches" / fmt::format("{}.csv", branch.id));
-    std::ofstream& out = *slot;
+  if (!slot.is_open() && !written_.count(branch.id)) {
+    slot = OutputFile(dir_ / "branches" / fmt::format("{}.csv", branch.id));
+    OutputFile& out = slot;
     out << "step,label,type," << model_.param_names[free_] << ",period,arclength,n_unstable,stable";
     for (const auto& s : model_.state_names) out << ",min_" << s << ",max_" << s;
     for (const auto& m : model_.monitor_names) out << ",min_" << m << ",max_" << m;
@@ -43,10 +44,10 @@ std::ofstream& RunDirectory::periodic_table_for(const cont::po::PeriodicBranch& 
     out << '\n';
     written_[branch.id] = 0;
   }
-  return *slot;
+  return slot;
 }
 
-void RunDirectory::write_periodic_row(std::ofstream& out, const cont::po::PeriodicBranch& branch,
+void RunDirectory::write_periodic_row(OutputFile& out, const cont::po::PeriodicBranch& branch,
                                       std::size_t row) {
   const cont::po::PeriodicPoint& pt = branch.points[row];
   const OrbitSummary sum = summarize_orbit(pt.orbit, model_, free_);
@@ -67,11 +68,10 @@ void RunDirectory::write_periodic_row(std::ofstream& out, const cont::po::Period
 }
 
 void RunDirectory::write_orbit_file(const cont::po::PeriodicPoint& pt) const {
-  fs::create_directories(dir_ / "orbits");
   const cont::po::CollocationScheme cs(pt.orbit.m);
   cont::Vec t;
   const cont::Mat S = cont::po::sample(pt.orbit, cs, kSamplesPerInterval, &t);
-  std::ofstream out(dir_ / "orbits" / fmt::format("{}.csv", pt.label));
+  std::ostringstream out;
   out << "# orbit " << pt.label << ": " << model_.param_names[free_] << fmt::format(" = {:.15g}, period = {:.15g}\n", pt.orbit.p, pt.orbit.T);
   out << "t";
   for (const auto& s : model_.state_names) out << ',' << s;
@@ -86,20 +86,21 @@ void RunDirectory::write_orbit_file(const cont::po::PeriodicPoint& pt) const {
     for (int i = 0; i < mon.size(); ++i) out << fmt::format(",{:.12g}", mon[i]);
     out << '\n';
   }
+  write_atomically(dir_ / "orbits" / fmt::format("{}.csv", pt.label), out.str());
 }
 
 void RunDirectory::stream_periodic(const cont::po::PeriodicBranch& branch) {
-  std::ofstream& out = periodic_table_for(branch);
+  OutputFile& out = periodic_table_for(branch);
   std::size_t& done = written_[branch.id];
   for (; done + 1 < branch.points.size(); ++done) write_periodic_row(out, branch, done);
   out.flush();
 }
 
 void RunDirectory::finish_periodic(const cont::po::PeriodicBranch& branch) {
-  std::ofstream& out = periodic_table_for(branch);
+  OutputFile& out = periodic_table_for(branch);
   std::size_t& done = written_[branch.id];
   for (; done < branch.points.size(); ++done) write_periodic_row(out, branch, done);
-  out.flush();
+  out.close();
 }
 
 }  // namespace aerobif

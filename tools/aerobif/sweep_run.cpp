@@ -44,7 +44,7 @@ class CurveTable {
  public:
   CurveTable(fs::path path, const SweepMember& m) : path_(std::move(path)), m_(m) {
     fs::create_directories(path_.parent_path());
-    out_.open(path_);
+    out_ = OutputFile(path_);
     out_ << header();
     out_.flush();
   }
@@ -102,7 +102,7 @@ class CurveTable {
 
   fs::path path_;
   const SweepMember& m_;
-  std::ofstream out_;
+  OutputFile out_;
   std::size_t done_fwd_ = 0, done_bwd_ = 0, rows_ = 0;
   bool start_written_ = false;
 };
@@ -281,7 +281,7 @@ void run_member(SweepMember& m, const std::vector<std::string>& argv, const Swee
     dm.params[m.pa] = m.spec.continuation.lo;
     dm.params[m.pb] = d.value;
     cont::EquilibriumProblem prob(dm.system, dm.params, m.pa);
-    RunDirectory dir(m.root / "diagrams" / std::to_string(k + 1), m.spec, dm, m.pa);
+    RunDirectory dir(m.root / "diagrams" / std::to_string(k + 1), m.spec, dm, m.pa, false, argv);
     dir.write_manifest(argv);
     cont::RunObserver ro;
     ro.on_point = [&](const cont::Branch& br) {
@@ -304,7 +304,7 @@ void run_member(SweepMember& m, const std::vector<std::string>& argv, const Swee
       dir.finish_branch(br);
       if (!br.complete) dwarn.push_back(fmt::format("branch {} stopped early: {}", br.id, br.stop_reason));
     }
-    dir.write_results(run.branches, {}, run.complete, dwarn);
+    dir.write_results(run.branches, {}, run.complete ? RunStatus::complete : RunStatus::partial, dwarn);
     const std::vector<CurveSeed> found = seeds_of(run.branches, d.value);
     obs.commit([&] {
       d.complete = run.complete;

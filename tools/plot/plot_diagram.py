@@ -169,8 +169,8 @@ def main():
              "solid stable, dashed unstable")
     if unknown_labelled:
         title += ", dotted stability unknown"
-    if doc.get("status") == "partial":
-        title += " (partial run)"
+    if doc.get("status") in ("partial", "running"):
+        title += f" ({doc.get('status')} run)"  # "running": still going, or killed before its end
     ax.set_title(title, fontsize=10)
     ax.grid(True, alpha=0.3)
     if len(doc["branches"]) > 1 or unknown_labelled:

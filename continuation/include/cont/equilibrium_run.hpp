@@ -12,6 +12,7 @@ struct RunObserver {
   std::function<void(const Branch&)> on_point;                        ///< after each accepted point
   std::function<void(const Branch&, const SpecialPoint&)> on_special; ///< after each located point
   std::function<bool()> interrupted;                                  ///< true: stop cleanly now
+  std::function<void(const Branch&)> on_branch_done;                  ///< after each branch's end
 };
 
 struct EquilibriumRun {
