@@ -332,3 +332,31 @@ TEST_CASE("a simulation stopped by SIGTERM is partial and one killed by SIGKILL 
     }
   }
 }
+
+TEST_CASE("a sweep stopped by SIGTERM is partial and one killed by SIGKILL says running") {
+  for (int sig : {SIGTERM, SIGKILL}) {
+    CAPTURE(sig);
+    Scratch s("sweepsig-" + std::to_string(sig));
+    // The Bogdanov-Takens case with curve steps so fine that its first curve takes far longer
+    // than the test waits.
+    const pid_t pid = clitest::spawn(s.dir, std::string("sweep ") + AEROBIF_SOURCE_DIR +
+                                                "/models/cases/bt-sweep.toml --out run --quiet --no-plot "
+                                                "--set sweep.ds=1e-5 --set sweep.ds_max=1e-5 --set sweep.max_points=10000000");
+    REQUIRE(clitest::wait_for(
+        [&] {
+          std::error_code ec;
+          return fs::file_size(s.dir / "run" / "curves" / "1.csv", ec) > 4000 && !ec;
+        },
+        60));
+    ::kill(pid, sig);
+    const int code = clitest::wait_exit(pid);
+    const json doc = read_json(s.dir / "run" / "sweep.json");
+    if (sig == SIGTERM) {
+      CHECK(code == 3);
+      CHECK(doc["status"] == "partial");
+    } else {
+      CHECK(code == 128 + SIGKILL);
+      CHECK(doc["status"] == "running");
+    }
+  }
+}
