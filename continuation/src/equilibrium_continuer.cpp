@@ -3,6 +3,7 @@
 #include <Eigen/LU>
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <fmt/format.h>
 
 #include "cont/locate.hpp"
@@ -33,8 +34,8 @@ BranchStart start_from_guess(const EquilibriumProblem& prob, const Vec& u_guess,
   y[n] = prob.base_params()[prob.free()];
   const NewtonResult r = newton_at_fixed_parameter(prob, y, s);
   if (!r.converged)
-    throw StartError(fmt::format("start: Newton did not converge at p = {:.10g} ({}; |f| = {:.3g})",
-                                 y[n], r.reason, r.residual));
+    throw StartError(fmt::format("start: Newton did not converge at p = {:.10g} ({}{})", y[n], r.reason,
+                                 std::isfinite(r.residual) ? fmt::format("; |f| = {:.3g}", r.residual) : ""));
   const Mat J = prob.state_jacobian(y);
   if (!J.allFinite())
     throw StartError(fmt::format("start: {} at p = {:.10g}", non_finite_entry("the Jacobian", J), y[n]));
@@ -74,6 +75,34 @@ EquilibriumContinuer::EquilibriumContinuer(const EquilibriumProblem& prob, const
     skip_events_ = true;
   }
   branch_.points.push_back(std::move(first));
+  progress_.push_back({y_[prob.n()], y_.head(prob.n()).norm(), 0.0});
+}
+
+std::string EquilibriumContinuer::stall_reason(double ds_used) {
+  const int n = prob_.n();
+  progress_.push_back({y_[n], y_.head(n).norm(), arclength_});
+  // Only where the step has room to grow (a fixed step, ds_min = ds_max, is the user's choice).
+  steps_at_min_ = ds_used <= 2.0 * s_.ds_min && s_.ds_max > 4.0 * s_.ds_min ? steps_at_min_ + 1 : 0;
+  if (s_.min_step_patience > 0 && steps_at_min_ >= s_.min_step_patience)
+    return fmt::format("the step stayed at ds_min = {:g} for {} steps at p = {:.10g} without recovering",
+                       s_.ds_min, steps_at_min_, y_[n]);
+  const int w = s_.stall_window;
+  if (w < 2 || static_cast<int>(progress_.size()) <= w) return "";
+  const std::size_t last = progress_.size() - 1;
+  const Progress& a = progress_[last - static_cast<std::size_t>(w)];
+  const Progress& m = progress_[last - static_cast<std::size_t>(w / 2)];
+  const Progress& b = progress_[last];
+  const double arc = b.s - a.s;
+  const double dp = std::abs(b.p - a.p);
+  const bool slowing = std::abs(b.p - m.p) < std::abs(m.p - a.p);
+  const double u_start = std::max(1.0, progress_.front().u_norm);
+  if (arc > 0 && dp <= s_.stall_fraction * arc && slowing && b.u_norm - a.u_norm >= 0.5 * arc &&
+      b.u_norm >= 10.0 * u_start)
+    return fmt::format("the parameter stalls at p = {:.10g} while |u| grows without bound (|u| = {:.3g}; p moved "
+                       "{:.3g} over the last {} steps of arclength {:.3g}): a pole or a vertical asymptote of "
+                       "the branch",
+                       b.p, b.u_norm, dp, w, arc);
+  return "";
 }
 
 Point EquilibriumContinuer::make_point(const Vec& y, const Vec& t, int iterations,
@@ -428,8 +457,13 @@ bool EquilibriumContinuer::advance() {
     t_ = cand->t;
     tests_ = t1;
     spec_ = std::move(spec1);
+    const double ds_used = ds_;
     if (cand->iterations <= 3) ds_ = std::min(1.5 * ds_, s_.ds_max);
     else if (cand->iterations >= 7) ds_ = std::max(0.6 * ds_, s_.ds_min);
+    if (const std::string why = stall_reason(ds_used); !why.empty()) {
+      stop(why, false);  // not an end of the branch: a warning, the run is partial
+      return false;
+    }
     if (static_cast<int>(branch_.points.size()) >= s_.max_points) {
       stop("max_points reached", true);
       return false;

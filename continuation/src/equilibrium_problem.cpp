@@ -4,6 +4,7 @@
 
 #include <Eigen/LU>
 #include <cmath>
+#include <limits>
 
 namespace cont {
 
@@ -44,6 +45,14 @@ Mat EquilibriumProblem::state_jacobian(const Vec& y) const {
 namespace {
 bool finite(const Vec& v) { return v.allFinite(); }
 double scale_of(const Vec& y) { return std::max(1.0, y.lpNorm<Eigen::Infinity>()); }
+/// "f is not finite after 2 Newton steps (entry 2 = nan)": where, and which entry.
+std::string non_finite_value(const std::string& what, const Vec& v, int iterate) {
+  int i = 0;
+  while (i < v.size() && std::isfinite(v[i])) ++i;
+  const std::string at = iterate <= 1 ? "at the guess" : fmt::format("after {} Newton step{}", iterate - 1, iterate == 2 ? "" : "s");
+  return i < v.size() ? fmt::format("{} is not finite {} (entry {} = {})", what, at, i + 1, v[i])
+                      : fmt::format("{} is not finite {}", what, at);
+}
 }  // namespace
 
 std::string non_finite_entry(const std::string& what, const Mat& M) {
@@ -61,7 +70,8 @@ NewtonResult newton_at_fixed_parameter(const EquilibriumProblem& prob, Vec& y, c
   for (r.iterations = 1; r.iterations <= s.max_newton_iterations; ++r.iterations) {
     prob.residual(y, F);
     if (!finite(F)) {
-      r.reason = "f is not finite";
+      r.reason = non_finite_value("f", F, r.iterations);
+      r.residual = std::numeric_limits<double>::infinity();
       return r;
     }
     const Mat J = prob.state_jacobian(y);
@@ -81,6 +91,7 @@ NewtonResult newton_at_fixed_parameter(const EquilibriumProblem& prob, Vec& y, c
       prob.residual(y, F);
       r.residual = F.lpNorm<Eigen::Infinity>();
       r.converged = finite(F);
+      if (!r.converged) r.reason = non_finite_value("f", F, r.iterations + 1);
       return r;
     }
   }
@@ -98,7 +109,8 @@ NewtonResult correct_on_plane(const EquilibriumProblem& prob, Vec& y, const Vec&
   for (r.iterations = 1; r.iterations <= s.max_newton_iterations; ++r.iterations) {
     prob.residual(y, F);
     if (!finite(F)) {
-      r.reason = "f is not finite";
+      r.reason = non_finite_value("f", F, r.iterations);
+      r.residual = std::numeric_limits<double>::infinity();
       return r;
     }
     prob.extended_jacobian(y, Fy);
@@ -123,6 +135,7 @@ NewtonResult correct_on_plane(const EquilibriumProblem& prob, Vec& y, const Vec&
       prob.residual(y, F);
       r.residual = F.lpNorm<Eigen::Infinity>();
       r.converged = finite(F);
+      if (!r.converged) r.reason = non_finite_value("f", F, r.iterations + 1);
       return r;
     }
     // Divergence guard: Newton steps that grow after the third iteration will not converge.

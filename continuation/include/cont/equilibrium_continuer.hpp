@@ -7,6 +7,8 @@
 #pragma once
 #include <functional>
 #include <optional>
+#include <string>
+#include <vector>
 
 #include "cont/eigen_tracking.hpp"
 #include "cont/equilibrium_problem.hpp"
@@ -84,6 +86,9 @@ class EquilibriumContinuer {
   void add_special(PointType type, const StepPoint& at, const Interval& bracket, bool converged,
                    const std::string& note, std::optional<Complex> hopf_lambda = std::nullopt);
   void add_end(const std::string& note);
+  /// After an accepted step of length `ds_used`: why the branch has stalled (it then ends,
+  /// incomplete), or "". See Settings::stall_window and Settings::min_step_patience.
+  std::string stall_reason(double ds_used);
 
   const EquilibriumProblem& prob_;
   Settings s_;
@@ -102,6 +107,12 @@ class EquilibriumContinuer {
   double arclength_ = 0.0;
   bool skip_events_ = false;
   bool finished_ = false;
+  /// Every accepted point's parameter, |u|₂ and arclength, for the stall test.
+  struct Progress {
+    double p, u_norm, s;
+  };
+  std::vector<Progress> progress_;
+  int steps_at_min_ = 0;  ///< consecutive accepted steps within 2·ds_min
 };
 
 }  // namespace cont

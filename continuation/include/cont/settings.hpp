@@ -50,6 +50,18 @@ struct Settings {
   Detect detect;
   bool switch_at_bp = true; ///< follow the branches emanating from every BP [ISW]
   int max_branches = 16;    ///< cap on the number of equilibrium branches in one run
+  /// A branch that runs into a pole or a vertical asymptote (|u| → ∞ as p → p*) would spend its
+  /// max_points creeping towards p*: it is ended, incomplete, when over the last stall_window
+  /// steps of arclength S the parameter moved less than stall_fraction·S and more slowly in the
+  /// second half than in the first, while |u|₂ grew by at least S/2 to over 10·max(1, |u₀|₂)
+  /// (u₀: the branch's first point). A fold or a branch point turns p round over a bounded |u|;
+  /// a branch opening up (p − p₀ ∝ |u|²) moves p faster and faster. 0 disables the test.
+  int stall_window = 20;
+  double stall_fraction = 1e-2;
+  /// A step that stays within 2·ds_min for this many accepted steps never recovers: the branch
+  /// is ended, incomplete (instead of spending max_points at ds_min). Not counted when
+  /// ds_max ≤ 4·ds_min (a fixed step chosen by the user). 0 disables the test.
+  int min_step_patience = 20;
   /// Successive tangents must satisfy t·t_prev ≥ min_tangent_cosine, else the step is cut
   /// (keeps the corrector from jumping between nearby branches).
   double min_tangent_cosine = 0.7;
