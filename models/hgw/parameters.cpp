@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <numbers>
+#include <sstream>
 #include <stdexcept>
 
 #include "models/hgw/atmosphere.hpp"
@@ -78,6 +79,19 @@ Eigen::VectorXd preset_parameters(const std::string& preset) {
                               preset + "\"");
 }
 
+namespace {
+std::string number_text(double v) {
+  std::ostringstream os;
+  os << v;
+  return os.str();
+}
+/// "L: must lie in [0.001, 100000] m (got 1e-300): outside it the model's matrices overflow or lose all precision"
+std::string fmt_range(const std::string& name, double lo, double hi, bool lo_open, double v, const std::string& unit) {
+  return name + ": must lie in " + (lo_open ? "(" : "[") + number_text(lo) + ", " + number_text(hi) + "]" + unit +
+         " (got " + number_text(v) + "): outside it the model's matrices overflow or lose all precision";
+}
+}  // namespace
+
 std::string check_parameters(const Eigen::Ref<const Eigen::VectorXd>& p, bool trim, bool isa) {
   const auto& n = parameter_names();
   if (p.size() != kNumParams)
@@ -90,6 +104,23 @@ std::string check_parameters(const Eigen::Ref<const Eigen::VectorXd>& p, bool tr
     if (auto r = positive(i); !r.empty()) return r;
   for (int i : {kIEta, kIZeta, kCLa, kCD0, kCD2, kZeta, kWEff})
     if (auto r = nonneg(i); !r.empty()) return r;
+  // Scales the model's matrices can carry: the beam terms go as D/L^3, m*L, I/L, the aerodynamic
+  // ones as rho*V^2*b*L; far outside these ranges they overflow or lose every digit in double
+  // (L = 1e-300 gives an infinite stiffness matrix). Generous bounds around any real wing.
+  struct Range {
+    int i;
+    double lo, hi;
+    bool lo_open;  ///< true: lo itself excluded ("> lo")
+  };
+  for (const Range& r : {Range{kV, 0.0, 1e4, true}, Range{kBetaEta, 1e-6, 1e6, false}, Range{kL, 1e-3, 1e5, false},
+                         Range{kB, 1e-4, 1e3, false}, Range{kM, 1e-6, 1e8, false}, Range{kDZeta, 1e-6, 1e15, false},
+                         Range{kDXi, 1e-6, 1e15, false}, Range{kIXi, 1e-12, 1e9, false}, Range{kIEta, 0.0, 1e9, false},
+                         Range{kIZeta, 0.0, 1e9, false}, Range{kRho, 0.0, 1e4, false}, Range{kCLa, 0.0, 1e3, false},
+                         Range{kCD0, 0.0, 1e3, false}, Range{kCD2, 0.0, 1e3, false}, Range{kWEff, 0.0, 1e12, false}})
+    if (p[r.i] > r.hi || (r.i != kRho && p[r.i] < r.lo) || (r.lo_open && p[r.i] <= r.lo)) {
+      const std::string unit = parameter_units()[r.i] == "-" ? "" : " " + parameter_units()[r.i];
+      return fmt_range(n[r.i], r.lo, r.hi, r.lo_open, p[r.i], unit);
+    }
   if (!isa && p[kRho] < 0.0) return "rho: must be >= 0";
   if (isa && !(p[kAltitude] >= kIsaMinAltitude && p[kAltitude] <= kIsaMaxAltitude))
     return "altitude: must lie in the ISA troposphere [-1000, 11000] m";

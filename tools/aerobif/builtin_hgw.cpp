@@ -4,6 +4,7 @@
 #include <set>
 #include <toml++/toml.h>
 
+#include "aerobif/input_check.hpp"
 #include "aerobif/input_error.hpp"
 #include "models/hgw/hgw_model.hpp"
 
@@ -15,14 +16,19 @@ class OptionReader {
  public:
   OptionReader(const CaseSpec& spec) : spec_(spec) {}
   toml::node_view<const toml::node> parse(const std::string& name, const std::string& text) {
-    table_ = toml::parse("v = " + text);
     key_ = "model.options." + name;
+    try {  // the case reader writes strings escaped (toml_quoted); anything else is still input
+      table_ = toml::parse("v = " + text);
+    } catch (const toml::parse_error& e) {
+      throw InputError(spec_.path, key_, fmt::format("unreadable value {} ({})", text, e.description()));
+    }
     return toml::node_view<const toml::node>(table_.get("v"));
   }
-  int integer(const std::string& name, const std::string& text) {
+  /// An integer in [lo, hi], checked before it is narrowed to int.
+  int integer(const std::string& name, const std::string& text, long lo, long hi) {
     auto v = parse(name, text);
     if (!v.is_integer()) throw InputError(spec_.path, key_, "expected an integer");
-    return static_cast<int>(v.as_integer()->get());
+    return static_cast<int>(checked_integer(static_cast<long long>(v.as_integer()->get()), lo, hi, spec_.path, key_));
   }
   bool boolean(const std::string& name, const std::string& text) {
     auto v = parse(name, text);
@@ -54,10 +60,10 @@ ModelInstance make_hgw_model(const CaseSpec& spec) {
   OptionReader rd(spec);
   for (const auto& [name, text] : spec.model.options) {
     if (name == "preset") opt.preset = rd.string(name, text, {"hgw", "hgw20", "goland"});
-    else if (name == "modes_v") opt.modes_v = rd.integer(name, text);
-    else if (name == "modes_w") opt.modes_w = rd.integer(name, text);
-    else if (name == "modes_phi") opt.modes_phi = rd.integer(name, text);
-    else if (name == "quadrature_points") opt.quadrature_points = rd.integer(name, text);
+    else if (name == "modes_v") opt.modes_v = rd.integer(name, text, 0, 40);  // the model's limits
+    else if (name == "modes_w") opt.modes_w = rd.integer(name, text, 0, 40);
+    else if (name == "modes_phi") opt.modes_phi = rd.integer(name, text, 0, 40);
+    else if (name == "quadrature_points") opt.quadrature_points = rd.integer(name, text, 1, 2000);
     else if (name == "aero") opt.aero = rd.string(name, text, {"quasi_steady_theodorsen", "relative_wind", "qs0"});
     else if (name == "trim") opt.trim = rd.boolean(name, text);
     else if (name == "atmosphere") opt.atmosphere = rd.string(name, text, {"fixed", "isa"});

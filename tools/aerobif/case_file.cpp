@@ -8,6 +8,7 @@
 #include <sstream>
 #include <toml++/toml.h>
 
+#include "aerobif/input_check.hpp"
 #include "aerobif/input_error.hpp"
 #include "aerobif/toml_set.hpp"
 
@@ -41,10 +42,11 @@ class Reader {
     if (!std::isfinite(v)) fail(key, "must be a finite number");
     return v;
   }
-  long integer(const toml::node& n, const std::string& key) const {
-    if (auto v = n.as_integer()) return static_cast<long>(v->get());
-    if (auto v = n.as_floating_point(); v && std::floor(v->get()) == v->get())
-      return static_cast<long>(v->get());
+  /// An integer in [lo, hi], range-checked before it is narrowed (a TOML integer is 64-bit).
+  long integer(const toml::node& n, const std::string& key, long lo, long hi) const {
+    if (auto v = n.as_integer()) return checked_integer(static_cast<long long>(v->get()), lo, hi, file_, key);
+    if (auto v = n.as_floating_point(); v && std::isfinite(v->get()) && std::floor(v->get()) == v->get())
+      return checked_integer(v->get(), lo, hi, file_, key);
     fail(key, fmt::format("expected an integer, got {}", type_name(n)));
   }
   bool boolean(const toml::node& n, const std::string& key) const {
@@ -135,7 +137,7 @@ ModelSpec read_model(const Reader& r, const toml::table& root) {
   if (auto o = t.get("options"))
     for (auto&& [k, v] : r.table(*o, "model.options")) {
       std::ostringstream os;
-      if (v.is_string()) os << '"' << v.as_string()->get() << '"';
+      if (v.is_string()) os << toml_quoted(v.as_string()->get());
       else if (v.is_table() || v.is_array()) r.fail("model.options." + std::string(k.str()), "expected a number, boolean or string");
       else v.visit([&](auto&& x) { os << x; });
       m.options.emplace_back(std::string(k.str()), os.str());
@@ -209,9 +211,7 @@ ContinuationSpec read_continuation(const Reader& r, const toml::table& root, Per
   if (!(st.ds_min <= st.ds && st.ds <= st.ds_max))
     r.fail("continuation.ds", fmt::format("must lie in [ds_min, ds_max] = [{:g}, {:g}]", st.ds_min, st.ds_max));
   if (auto v = t.get("max_points")) {
-    const long n = r.integer(*v, "continuation.max_points");
-    if (n < 2) r.fail("continuation.max_points", "must be at least 2");
-    st.max_points = static_cast<int>(n);
+    st.max_points = static_cast<int>(r.integer(*v, "continuation.max_points", 2, 10000000));
   }
   if (auto v = t.get("at")) {
     const toml::array& a = r.array(*v, "continuation.at");
@@ -225,10 +225,7 @@ ContinuationSpec read_continuation(const Reader& r, const toml::table& root, Per
     if (auto v = pt.get("enabled")) per.enabled = r.boolean(*v, "continuation.periodic.enabled");
     auto count = [&](const char* key, int& out, int lo, int hi) {
       if (auto v = pt.get(key)) {
-        const long n = r.integer(*v, std::string("continuation.periodic.") + key);
-        if (n < lo || n > hi)
-          r.fail(std::string("continuation.periodic.") + key, fmt::format("must lie in [{}, {}]", lo, hi));
-        out = static_cast<int>(n);
+        out = static_cast<int>(r.integer(*v, std::string("continuation.periodic.") + key, lo, hi));
       }
     };
     count("ntst", per.ntst, 2, 100000);
@@ -349,9 +346,7 @@ OptimizeSpec read_optimize(const Reader& r, const toml::table& root, bool requir
     o.l1_max = r.number(*v, "optimize.l1_max");
   }
   if (auto v = t.get("max_evaluations")) {
-    const long n = r.integer(*v, "optimize.max_evaluations");
-    if (n < 1 || n > 1000000) r.fail("optimize.max_evaluations", "must lie in [1, 1000000]");
-    o.max_evaluations = static_cast<int>(n);
+    o.max_evaluations = static_cast<int>(r.integer(*v, "optimize.max_evaluations", 1, 1000000));
   }
   if (auto v = t.get("tolerance")) {
     o.tolerance = r.number(*v, "optimize.tolerance");
@@ -388,6 +383,11 @@ SimulateSpec read_simulate(const Reader& r, const toml::table& root, bool requir
   };
   if (!positive("t_end", sim.t_end) && required)
     r.fail("simulate.t_end", "missing: give the final time (or --set simulate.t_end=VALUE)");
+  // Time is a double: at t = 1e12 it resolves steps only to 1e-4 (t·2^-52), and the models'
+  // dynamics (seconds for the built-in ones) would be lost in round-off long before t_end.
+  if (sim.t_end > 1e12)
+    r.fail("simulate.t_end", fmt::format("{:g} is too long to integrate: at most 1e12 (at t = 1e12 time itself "
+                                         "resolves steps only to 1e-4)", sim.t_end));
   if (positive("dt_output", sim.dt_output) && sim.t_end > 0) {
     if (sim.dt_output > sim.t_end) r.fail("simulate.dt_output", "must not exceed t_end");
     if (sim.t_end / sim.dt_output > 1e8)
@@ -411,8 +411,7 @@ SimulateSpec read_simulate(const Reader& r, const toml::table& root, bool requir
   }
   positive("max_step", sim.max_step);
   if (auto v = t.get("max_steps")) {
-    sim.max_steps = r.integer(*v, "simulate.max_steps");
-    if (sim.max_steps < 1) r.fail("simulate.max_steps", "must be at least 1");
+    sim.max_steps = r.integer(*v, "simulate.max_steps", 1, 1'000'000'000'000L);
   }
   return sim;
 }
@@ -440,9 +439,7 @@ FlutterSpec read_flutter(const Reader& r, const toml::table& root) {
   fl.range = pair("range");
   fl.k_range = pair("k_range");
   if (auto v = t.get("points")) {
-    const long n = r.integer(*v, "flutter.points");
-    if (n < 2 || n > 100000) r.fail("flutter.points", "must lie in [2, 100000]");
-    fl.points = static_cast<int>(n);
+    fl.points = static_cast<int>(r.integer(*v, "flutter.points", 2, 100000));
   }
   return fl;
 }
@@ -519,9 +516,7 @@ SweepSpec read_sweep(const Reader& r, const toml::table& root, const Continuatio
   if (!(cs.ds_min <= cs.ds && cs.ds <= cs.ds_max))
     r.fail("sweep.ds", fmt::format("must lie in [ds_min, ds_max] = [{:g}, {:g}]", cs.ds_min, cs.ds_max));
   if (auto v = t.get("max_points")) {
-    const long n = r.integer(*v, "sweep.max_points");
-    if (n < 2 || n > 10000000) r.fail("sweep.max_points", "must lie in [2, 10000000]");
-    cs.max_points = static_cast<int>(n);
+    cs.max_points = static_cast<int>(r.integer(*v, "sweep.max_points", 2, 10000000));
   }
   return sw;
 }
@@ -533,8 +528,8 @@ CaseSpec read_case_file(const std::string& path, const std::vector<std::string>&
                         CaseUse use) {
   CaseSpec spec;
   spec.path = path;
-  spec.name = std::filesystem::path(path).stem().string();
-  if (!std::filesystem::exists(path)) throw InputError(path, "-", "no such file");
+  check_input_file(path, path, "-");  // a FIFO or a device is refused before it is opened
+  spec.name = case_name(path);
   toml::table root;
   try {
     root = toml::parse_file(path);

@@ -10,6 +10,7 @@
 #include <sstream>
 #include <toml++/toml.h>
 
+#include "aerobif/input_check.hpp"
 #include "aerobif/input_error.hpp"
 #include "aerobif/toml_set.hpp"
 #include "aerobif/version.hpp"
@@ -97,7 +98,7 @@ void apply_set(toml::table& root, const std::string& text) {
 
 CfdCase read_case(const std::string& path, const toml::table& root) {
   CfdCase c;
-  c.name = fs::path(path).stem().string();
+  c.name = case_name(path);  // runs/<stem>: not a stem of dots only
   const toml::node* node = root.get("cfd");
   if (!node) throw InputError(path, "cfd", "missing table [cfd]");
   if (!node->is_table()) throw InputError(path, "cfd", "expected a table");
@@ -126,6 +127,7 @@ CfdCase read_case(const std::string& path, const toml::table& root) {
       fs::path f = section_file;
       if (f.is_relative()) f = fs::path(path).parent_path() / f;
       if (!fs::exists(f)) m.fail("section_file", fmt::format("no such file: {}", f.string()));
+      check_input_file(f, path, "cfd.mesh.section_file");  // regular files only (not /dev/zero, a FIFO)
       c.section = cm::selig_file(f, n_around);
     } else if (std::regex_match(section, std::regex("naca[0-9]{4}"))) {
       c.section = cm::naca4(section.substr(4), n_around);
@@ -295,6 +297,7 @@ CfdCase read_case(const std::string& path, const toml::table& root) {
 
 CfdCase load_cfd_case(const std::string& path, const std::vector<std::string>& set, std::string* resolved) {
   if (!fs::exists(path)) throw InputError(path, "-", "no such file");
+  check_input_file(path, path, "-");  // a FIFO or a device is refused before it is opened
   toml::table root;
   try {
     root = toml::parse_file(path);

@@ -5,6 +5,8 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "aerobif/diagram_shape.hpp"
+#include "aerobif/input_check.hpp"
 #include "aerobif/input_error.hpp"
 #include "aerobif/plotting.hpp"
 
@@ -12,25 +14,12 @@ namespace aerobif {
 namespace fs = std::filesystem;
 
 namespace {
-nlohmann::json read_diagram(const std::string& run_dir) {
+/// RUN_DIR/diagram.json, checked to have the shape list and plot read (`measure`: see
+/// check_diagram_shape).
+nlohmann::json read_diagram(const std::string& run_dir, const std::string& measure = "") {
   const fs::path path = fs::path(run_dir) / "diagram.json";
   if (!fs::exists(path)) throw InputError(path.string(), "-", "no such file (not a run directory?)");
-  std::ifstream in(path);
-  try {
-    return nlohmann::json::parse(in);
-  } catch (const nlohmann::json::exception& e) {
-    throw InputError(path.string(), "-", fmt::format("unreadable JSON: {}", e.what()));
-  }
-}
-
-/// A sweep directory (sweep.json, no diagram.json): `aerobif sweep` wrote it.
-bool is_sweep(const std::string& run_dir) {
-  return !fs::exists(fs::path(run_dir) / "diagram.json") && fs::exists(fs::path(run_dir) / "sweep.json");
-}
-
-/// `aerobif list` of a sweep: the codimension-2 points of every curve.
-int list_sweep(const std::string& run_dir) {
-  const fs::path path = fs::path(run_dir) / "sweep.json";
+  check_input_file(path, path.string(), "-", kMaxRunFileBytes);
   std::ifstream in(path);
   nlohmann::json doc;
   try {
@@ -38,6 +27,33 @@ int list_sweep(const std::string& run_dir) {
   } catch (const nlohmann::json::exception& e) {
     throw InputError(path.string(), "-", fmt::format("unreadable JSON: {}", e.what()));
   }
+  check_diagram_shape(doc, path.string(), measure);
+  return doc;
+}
+
+/// A sweep directory (sweep.json, no diagram.json): `aerobif sweep` wrote it.
+bool is_sweep(const std::string& run_dir) {
+  return !fs::exists(fs::path(run_dir) / "diagram.json") && fs::exists(fs::path(run_dir) / "sweep.json");
+}
+
+/// RUN_DIR/sweep.json, checked to have the shape list and plot read.
+nlohmann::json read_sweep(const std::string& run_dir) {
+  const fs::path path = fs::path(run_dir) / "sweep.json";
+  check_input_file(path, path.string(), "-", kMaxRunFileBytes);
+  std::ifstream in(path);
+  nlohmann::json doc;
+  try {
+    doc = nlohmann::json::parse(in);
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(path.string(), "-", fmt::format("unreadable JSON: {}", e.what()));
+  }
+  check_sweep_shape(doc, path.string());
+  return doc;
+}
+
+/// `aerobif list` of a sweep: the codimension-2 points of every curve.
+int list_sweep(const std::string& run_dir) {
+  const nlohmann::json doc = read_sweep(run_dir);
   const auto& pn = doc.at("parameters");
   fmt::print("{:<7} {:<6} {:<4} {:>5} {:>18} {:>18}  {}\n", "member", "label", "type", "curve",
              pn[0].get<std::string>(), pn[1].get<std::string>(), "status");
@@ -80,6 +96,7 @@ int run_list(const std::string& run_dir) {
 
 int run_plot(const PlotOptions& opt) {
   if (is_sweep(opt.run_dir)) {  // a sweep: the curves in the parameter plane
+    read_sweep(opt.run_dir);  // fail early, with a clear message, on a file of another shape
     std::vector<std::string> args{opt.run_dir};
     if (!opt.units.empty()) args.insert(args.end(), {"--units", opt.units});
     const std::string warn = run_plot_script("plot_sweep.py", args);
@@ -90,11 +107,16 @@ int run_plot(const PlotOptions& opt) {
     fmt::print("{}\n", (fs::path(opt.run_dir) / "sweep.png").string());
     return exit_ok;
   }
-  read_diagram(opt.run_dir);  // fail early, with a clear message, on a wrong directory
+  // Fail early, with a clear message, on a wrong directory, a file of another shape or an unknown
+  // --measure.
+  read_diagram(opt.run_dir, opt.measure);
   if (!opt.orbit.empty()) {
+    if (opt.measure == "norm")
+      throw InputError("--measure", opt.measure, "not drawn with --orbit (give a state or a monitor)");
     const fs::path orbit = fs::path(opt.run_dir) / "orbits" / (opt.orbit + ".csv");
     if (!fs::exists(orbit))
       throw InputError(opt.run_dir, opt.orbit, "no orbit stored for this label (orbits are kept for labelled points of LCO branches)");
+    check_input_file(orbit, orbit.string(), "-", kMaxRunFileBytes);
     std::vector<std::string> args{opt.run_dir, opt.orbit};
     if (!opt.measure.empty()) args.insert(args.end(), {"--measure", opt.measure});
     const std::string warn = run_plot_script("plot_orbit.py", args);

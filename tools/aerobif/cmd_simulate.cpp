@@ -101,6 +101,22 @@ std::string find_equilibrium(const cont::System& sys, const cont::Vec& p, cont::
   return "no convergence in 50 iterations";
 }
 
+/// simulation.csv holds t_end/dt_output + 1 rows of `columns` numbers written "{:.15g}," (at most
+/// 23 bytes each: sign, 15 digits, point, exponent, comma), and the run keeps them in memory too
+/// (8 bytes each) to find what the motion settles to. Above 1 GiB of CSV the case is refused as
+/// bad input rather than warned about: the run would fill a disk and its memory before the user
+/// could act on a warning, and a larger dt_output (or a shorter t_end) is what was meant.
+void check_output_size(const CaseSpec& spec, const cont::IntegrateOptions& io, int columns) {
+  constexpr double kBytesPerNumber = 23.0, kLimit = 1024.0 * 1024.0 * 1024.0;
+  const double rows = std::floor(io.t_end / io.dt_output) + 1.0;
+  const double bytes = rows * columns * kBytesPerNumber;
+  if (bytes > kLimit)
+    throw InputError(spec.path, "simulate.dt_output",
+                     fmt::format("simulation.csv would take about {:.3g} GiB ({:.3g} rows of {} columns; at most 1 GiB): "
+                                 "raise dt_output to at least {:.3g}", bytes / kLimit, rows, columns,
+                                 io.t_end * columns * kBytesPerNumber / kLimit));
+}
+
 struct Start {
   cont::Vec u0;
   bool from_equilibrium = false;
@@ -282,6 +298,7 @@ int run_simulate(const SimulateOptions& opt) {
   io.method = sim.method == "adams" ? cont::Method::adams : cont::Method::bdf;
   io.max_step = sim.max_step;
   io.max_steps = sim.max_steps;
+  check_output_size(spec, io, 1 + n + n_mon);
 
   // The input is sound: from here on results are written as they come.
   const fs::path dir = opt.out_dir.empty() ? fs::path("runs") / (spec.name + "-simulate") : fs::path(opt.out_dir);

@@ -32,6 +32,7 @@
 #include <cont/spectrum.hpp>
 
 #include "aerobif/case_file.hpp"
+#include "aerobif/input_check.hpp"
 #include "aerobif/input_error.hpp"
 #include "aerobif/model_registry.hpp"
 #include "aerobif/plotting.hpp"
@@ -44,6 +45,7 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr int kSamplesPerPeriod = 200;   ///< output samples per reference period
+constexpr int kMaxPeriods = 10000;       ///< largest --periods (and 10 x it, --max-periods)
 constexpr int kOrbitSamplesPerInterval = 32;  ///< sampling of the collocation orbit for its extremes
 /// A periodic outcome is "the LCO of branch B" when its amplitude is within 1 % of B's at p.
 constexpr double kMatchTolerance = 1e-2;
@@ -105,6 +107,7 @@ struct Context {
 
 json read_json_file(const fs::path& path) {
   if (!fs::exists(path)) throw InputError(path.string(), "-", "no such file (not a run directory?)");
+  check_input_file(path, path.string(), "-", kMaxRunFileBytes);
   std::ifstream in(path);
   try {
     return json::parse(in);
@@ -1055,7 +1058,17 @@ int run_verify(const VerifyOptions& opt) {
   if (opt.solver == "cfd")
     throw InputError("--solver", "cfd", "the CFD solver is not available yet (use --solver rom)");
   if (opt.solver != "rom") throw InputError("--solver", opt.solver, "unknown solver (rom | cfd)");
+  // Runs are sampled kSamplesPerPeriod times a period into history.csv: the bounds keep a run a
+  // time integration (at most 2e7 samples), and 10 x --periods inside int.
   if (opt.periods < 1) throw InputError("--periods", std::to_string(opt.periods), "must be at least 1");
+  if (opt.periods > kMaxPeriods)
+    throw InputError("--periods", std::to_string(opt.periods),
+                     fmt::format("must be at most {} (each period is sampled {} times)", kMaxPeriods, kSamplesPerPeriod));
+  if (opt.max_periods < 0) throw InputError("--max-periods", std::to_string(opt.max_periods), "must be at least 1");
+  if (opt.max_periods > 10 * kMaxPeriods)
+    throw InputError("--max-periods", std::to_string(opt.max_periods),
+                     fmt::format("must be at most {} (each period is sampled {} times)", 10 * kMaxPeriods,
+                                 kSamplesPerPeriod));
   const int max_periods = opt.max_periods > 0 ? opt.max_periods : 10 * opt.periods;
   if (max_periods < opt.periods)
     throw InputError("--max-periods", std::to_string(opt.max_periods), "must be at least --periods");
@@ -1064,7 +1077,7 @@ int run_verify(const VerifyOptions& opt) {
   if (!(opt.tolerance > 0 && opt.tolerance < 1))
     throw InputError("--tolerance", fmt::format("{}", opt.tolerance), "must lie in (0, 1)");
   if (!(opt.rtol >= 1e-14 && opt.rtol <= 0.1)) throw InputError("--rtol", fmt::format("{}", opt.rtol), "must lie in [1e-14, 0.1]");
-  if (!(opt.atol > 0)) throw InputError("--atol", fmt::format("{}", opt.atol), "must be > 0");
+  if (!(opt.atol > 0 && std::isfinite(opt.atol))) throw InputError("--atol", fmt::format("{}", opt.atol), "must be a finite number > 0");
   const bool by_branch = opt.branch != 0 || !opt.p.empty();
   if (by_branch && (opt.branch == 0 || opt.p.empty()))
     throw InputError(opt.branch == 0 ? "--branch" : "--p", "-",

@@ -3,8 +3,10 @@
 #include <filesystem>
 #include <fmt/format.h>
 #include <fstream>
+#include <stdexcept>
 #include <nlohmann/json.hpp>
 
+#include "aerobif/input_check.hpp"
 #include "aerobif/input_error.hpp"
 
 namespace aerobif {
@@ -24,10 +26,8 @@ cont::Vec vec_of(const json& a) {
   for (std::size_t i = 0; i < a.size(); ++i) v[static_cast<int>(i)] = a[i].is_number() ? a[i].get<double>() : std::nan("");
   return v;
 }
-}  // namespace
-
-RestartPoint read_restart_point(const std::string& from, const ModelInstance& model,
-                                const std::string& parameter) {
+RestartPoint read_restart_point_unchecked(const std::string& from, const ModelInstance& model,
+                                          const std::string& parameter) {
   RestartPoint rp;
   const auto slash = from.find_last_of('/');
   if (slash == std::string::npos || slash + 1 == from.size())
@@ -36,6 +36,7 @@ RestartPoint read_restart_point(const std::string& from, const ModelInstance& mo
   rp.label = from.substr(slash + 1);
   const fs::path path = fs::path(rp.run_dir) / "diagram.json";
   if (!fs::exists(path)) throw InputError(path.string(), "-", "no such file (not a run directory?)");
+  check_input_file(path, path.string(), "-", kMaxRunFileBytes);
   json doc;
   try {
     std::ifstream in(path);
@@ -97,6 +98,22 @@ RestartPoint read_restart_point(const std::string& from, const ModelInstance& mo
     rp.q = vec_of(cv.at("re")).cast<cont::Complex>() + cont::Complex(0, 1) * vec_of(cv.at("im")).cast<cont::Complex>();
   }
   return rp;
+}
+}  // namespace
+
+RestartPoint read_restart_point(const std::string& from, const ModelInstance& model,
+                                const std::string& parameter) {
+  try {
+    return read_restart_point_unchecked(from, model, parameter);
+  } catch (const json::exception& e) {  // a diagram.json of another shape: bad input, not a bug
+    const auto slash = from.find_last_of('/');
+    throw InputError((fs::path(from.substr(0, slash)) / "diagram.json").string(), from.substr(slash + 1),
+                     fmt::format("unexpected content: {}", e.what()));
+  } catch (const std::logic_error& e) {  // std::stoi of a label number beyond int
+    const auto slash = from.find_last_of('/');
+    throw InputError((fs::path(from.substr(0, slash)) / "diagram.json").string(), from.substr(slash + 1),
+                     fmt::format("unexpected content: a label number out of range ({})", e.what()));
+  }
 }
 
 }  // namespace aerobif
