@@ -2,8 +2,16 @@
 
 #include <fmt/core.h>
 #include <fmt/format.h>
+#include <fcntl.h>
+#include <signal.h>
+#include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
+
+#include <cerrno>
+#include <chrono>
+#include <cstring>
+#include <thread>
 
 #include <atomic>
 #include <cmath>
@@ -61,6 +69,60 @@ void check_ring(const std::vector<Vec2>& c, bool half, const char* what) {
   if (n < 8 || n % 2) throw MeshError(fmt::format("cfd mesh: gmsh domain: {} has {} points (even, >= 8 needed)", what, n));
   if (half && (c[0].y() != 0 || c[n / 2].y() != 0))
     throw MeshError(fmt::format("cfd mesh: gmsh domain: half mode needs {} points 0 and n/2 on z = 0", what));
+}
+
+/// Runs `command args...` with stdin from /dev/null and stdout and stderr into `log`, in its own
+/// process group (a terminal's Ctrl-C reaches aerobif, which decides), and waits for it, polling
+/// run.interrupted: when raised, the group gets SIGTERM (SIGKILL 2 s later) and MeshInterrupted is
+/// thrown. Returns the exit code (127: not found, 126: not executable, -1: killed by a signal).
+int run_gmsh(const GmshRun& run, const std::vector<std::string>& args, const std::filesystem::path& log) {
+  std::vector<std::string> words{run.command};
+  words.insert(words.end(), args.begin(), args.end());
+  std::vector<char*> argv;
+  for (std::string& w : words) argv.push_back(w.data());
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t files;
+  posix_spawnattr_t attr;
+  posix_spawn_file_actions_init(&files);
+  posix_spawn_file_actions_addopen(&files, 0, "/dev/null", O_RDONLY, 0);
+  posix_spawn_file_actions_addopen(&files, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_adddup2(&files, 1, 2);
+  posix_spawnattr_init(&attr);
+  sigset_t defaults;  // the caller's handlers are reset by exec anyway; an ignored SIGINT is not
+  sigemptyset(&defaults);
+  for (int sig : {SIGINT, SIGTERM, SIGHUP}) sigaddset(&defaults, sig);
+  posix_spawnattr_setsigdefault(&attr, &defaults);
+  posix_spawnattr_setpgroup(&attr, 0);
+  posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETPGROUP | POSIX_SPAWN_SETSIGDEF);
+  pid_t pid = -1;
+  const int err = posix_spawnp(&pid, run.command.c_str(), &files, &attr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&files);
+  posix_spawnattr_destroy(&attr);
+  if (err == ENOENT) return 127;
+  if (err == EACCES || err == ENOEXEC) return 126;
+  if (err != 0) throw MeshError(fmt::format("cfd mesh: cannot run gmsh command '{}': {}", run.command, std::strerror(err)));
+  int status = 0;
+  for (;;) {
+    const pid_t r = ::waitpid(pid, &status, WNOHANG);
+    if (r == pid) break;
+    if (r < 0 && errno != EINTR) throw MeshError(fmt::format("cfd mesh: waiting for gmsh: {}", std::strerror(errno)));
+    if (run.interrupted && run.interrupted->load()) {
+      ::kill(-pid, SIGTERM);
+      bool reaped = false;
+      for (int k = 0; k < 100 && !reaped; ++k) {
+        reaped = ::waitpid(pid, &status, WNOHANG) == pid;
+        if (!reaped) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+      }
+      if (!reaped) {
+        ::kill(-pid, SIGKILL);
+        while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+        }
+      }
+      throw MeshInterrupted("cfd mesh: interrupted while Gmsh was meshing");
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
 }  // namespace
@@ -222,9 +284,7 @@ GmshTriangles gmsh_triangulate(const GmshDomain& domain, const GmshRun& run) {
     if (!f) throw MeshError(fmt::format("cfd mesh: {}: cannot write the .geo file", geo.string()));
   }
   std::filesystem::remove(msh, ec);
-  const std::string cmd = fmt::format("'{}' '{}' -2 -format msh22 -o '{}' > '{}' 2>&1", run.command, geo.string(), msh.string(), log.string());
-  const int status = std::system(cmd.c_str());
-  const int code = (status != -1 && WIFEXITED(status)) ? WEXITSTATUS(status) : -1;
+  const int code = run_gmsh(run, {geo.string(), "-2", "-format", "msh22", "-o", msh.string()}, log);
   if (code == 127 || code == 126)
     throw MeshError(fmt::format("cfd mesh: gmsh command '{}' not found or not executable: install it (apt-get install gmsh, or tools/setup)", run.command));
   // Gmsh can exit 0 after a meshing error (and leave a partial mesh): its log decides too.

@@ -4,6 +4,8 @@
 #pragma once
 
 #include <array>
+#include <atomic>
+#include <stdexcept>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -36,12 +38,23 @@ struct GmshTriangles {
 struct GmshRun {
   std::string command = "gmsh";    ///< the Gmsh executable (a name on PATH or a path)
   std::filesystem::path work_dir;  ///< where mesh.geo / mesh.msh / gmsh.log go (empty: a temporary directory, removed)
+  /// Polled while Gmsh runs (every 20 ms), e.g. set by the caller's SIGINT/SIGTERM handler: when
+  /// true, Gmsh (its own process group) is terminated and MeshInterrupted thrown. nullptr: never.
+  const std::atomic<bool>* interrupted = nullptr;
+};
+
+/// The caller's `GmshRun::interrupted` flag was raised while Gmsh ran: Gmsh is stopped and its
+/// temporary work directory removed. Not a MeshError: the input is not at fault.
+class MeshInterrupted : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
 };
 
 /// Writes the .geo text for the domain (exposed for the tests and for users who want to look at it).
 std::string gmsh_geo(const GmshDomain& domain);
 /// Runs Gmsh on the domain and reads the triangles. MeshError (one line) when Gmsh is missing,
-/// fails, or writes a file that does not parse.
+/// fails, or writes a file that does not parse; MeshInterrupted when run.interrupted was raised.
+/// A temporary work directory is removed on every way out.
 GmshTriangles gmsh_triangulate(const GmshDomain& domain, const GmshRun& run = {});
 /// Reads the triangles (element type 2) of an ASCII .msh 2.2 file, with their physical tag
 /// (1 = fluid, 2 = interior), counter-clockwise in (x, y).

@@ -8,57 +8,166 @@
 namespace cfd::solver {
 
 namespace {
-constexpr char kMagic[] = "aerobif-cfd-checkpoint-3";
-}
+constexpr char kMagic[] = "aerobif-cfd-checkpoint-4";
+constexpr char kMagicFamily[] = "aerobif-cfd-checkpoint-";  // older formats: -1 .. -3 (no fingerprint)
+constexpr std::uint32_t kMaxEntries = 4096, kMaxText = 1 << 16;
 
-void write_checkpoint_file(const std::filesystem::path& file, const CheckpointData& d) {
-  const std::filesystem::path tmp = file.string() + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary);
-    if (!out) throw CheckpointError(fmt::format("cfd solver: {}: cannot write the checkpoint", file.string()));
-    const std::int64_t head[7] = {std::int64_t(d.w.size()), d.iteration, d.limiter_frozen, d.phi_valid, n_vars,
-                                  d.explicit_finish, d.newton_finish};
-    const double values[5] = {d.first_residual, d.last_drop, d.mach, d.alpha_deg, d.newton_switch_drop};
-    out.write(kMagic, sizeof kMagic);
-    out.write(reinterpret_cast<const char*>(head), sizeof head);
-    out.write(reinterpret_cast<const char*>(values), sizeof values);
-    out.write(reinterpret_cast<const char*>(d.w.data()), std::streamsize(d.w.size() * sizeof(Conserved)));
-    out.write(reinterpret_cast<const char*>(d.phi.data()), std::streamsize(d.phi.size() * sizeof(Primitive)));
-    if (!out) throw CheckpointError(fmt::format("cfd solver: {}: write failed", file.string()));
+/// FNV-1a 64 over every byte written or read, so a damaged file is refused, never misread.
+struct Hash {
+  std::uint64_t h = 14695981039346656037ull;
+  void add(const void* p, std::size_t n) {
+    const auto* b = static_cast<const unsigned char*>(p);
+    for (std::size_t i = 0; i < n; ++i) h = (h ^ b[i]) * 1099511628211ull;
   }
-  std::filesystem::rename(tmp, file);
-}
+};
 
-CheckpointData read_checkpoint_file(const std::filesystem::path& file, std::int64_t n_nodes) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in) throw CheckpointError(fmt::format("{}: cannot open the checkpoint", file.string()));
+struct Writer {
+  explicit Writer(std::ofstream& o) : out(o) {}
+  std::ofstream& out;
+  Hash hash;
+  void put(const void* p, std::size_t n) {
+    out.write(static_cast<const char*>(p), std::streamsize(n));
+    hash.add(p, n);
+  }
+  void text(const std::string& s) {
+    const auto n = std::uint32_t(s.size());
+    put(&n, sizeof n);
+    put(s.data(), s.size());
+  }
+};
+
+/// Reads the file front to back, hashing; every failure is a CheckpointError naming the file.
+struct Reader {
+  explicit Reader(const std::filesystem::path& file) : where(file.string()) {}
+  std::ifstream in;
+  std::string where;
+  std::uintmax_t size = 0, pos = 0;
+  Hash hash;
+  [[noreturn]] void fail(const std::string& why) const { throw CheckpointError(fmt::format("{}: {}", where, why)); }
+  void get(void* p, std::size_t n, const char* what) {
+    if (size - pos < n) fail(fmt::format("truncated checkpoint ({} bytes, ends in the {})", size, what));
+    in.read(static_cast<char*>(p), std::streamsize(n));
+    if (!in) fail(fmt::format("cannot read the {}", what));
+    hash.add(p, n);
+    pos += n;
+  }
+  std::string text(const char* what) {
+    std::uint32_t n = 0;
+    get(&n, sizeof n, what);
+    if (n > kMaxText) fail(fmt::format("corrupt {} (a string of {} bytes)", what, n));
+    std::string s(n, '\0');
+    get(s.data(), n, what);
+    return s;
+  }
+};
+
+/// Opens the file and reads magic, header and fingerprint into d (states not read).
+void read_front(Reader& r, CheckpointData& d, std::int64_t& n_file_nodes) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(r.where, ec)) r.fail("not a regular file");
+  r.size = std::filesystem::file_size(r.where, ec);
+  if (ec) r.fail(fmt::format("cannot read the checkpoint: {}", ec.message()));
+  r.in.open(r.where, std::ios::binary);
+  if (!r.in) r.fail("cannot open the checkpoint");
   char magic[sizeof kMagic] = {};
-  in.read(magic, sizeof magic);
-  if (!in || std::memcmp(magic, kMagic, sizeof kMagic) != 0)
-    throw CheckpointError(fmt::format("{}: not an aerobif cfd checkpoint", file.string()));
+  const std::size_t n_magic = std::size_t(std::min<std::uintmax_t>(r.size, sizeof magic));
+  r.in.read(magic, std::streamsize(n_magic));
+  r.hash.add(magic, n_magic);
+  r.pos = n_magic;
+  if (n_magic == sizeof magic && std::memcmp(magic, kMagic, sizeof kMagic) == 0) {
+  } else if (n_magic == sizeof magic && std::memcmp(magic, kMagicFamily, sizeof kMagicFamily - 1) == 0) {
+    r.fail(fmt::format("a checkpoint of an older format ({}) without the fingerprint of its case: it cannot be "
+                       "checked against this case (run without --restart to start afresh)",
+                       std::string(magic, strnlen(magic, sizeof magic))));
+  } else {
+    r.fail("not an aerobif cfd checkpoint");
+  }
   std::int64_t head[7];
   double values[5];
-  in.read(reinterpret_cast<char*>(head), sizeof head);
-  in.read(reinterpret_cast<char*>(values), sizeof values);
-  if (!in || head[4] != n_vars) throw CheckpointError(fmt::format("{}: truncated checkpoint header", file.string()));
-  if (head[0] != n_nodes)
-    throw CheckpointError(fmt::format("{}: checkpoint has {} nodes, the mesh has {}", file.string(), head[0], n_nodes));
-  CheckpointData d;
-  d.w.resize(n_nodes);
-  d.phi.resize(n_nodes);
-  in.read(reinterpret_cast<char*>(d.w.data()), std::streamsize(d.w.size() * sizeof(Conserved)));
-  in.read(reinterpret_cast<char*>(d.phi.data()), std::streamsize(d.phi.size() * sizeof(Primitive)));
-  if (!in) throw CheckpointError(fmt::format("{}: truncated checkpoint", file.string()));
+  r.get(head, sizeof head, "header");
+  r.get(values, sizeof values, "header");
+  if (head[4] != n_vars) r.fail(fmt::format("corrupt header ({} variables per node, expected {})", head[4], n_vars));
+  if (head[0] < 0 || head[1] < 0) r.fail("corrupt header (negative node count or iteration)");
+  std::uint32_t n_entries = 0;
+  r.get(&n_entries, sizeof n_entries, "fingerprint");
+  if (n_entries > kMaxEntries) r.fail(fmt::format("corrupt fingerprint ({} entries)", n_entries));
+  for (std::uint32_t k = 0; k < n_entries; ++k) {
+    std::string key = r.text("fingerprint");
+    d.fingerprint.emplace_back(std::move(key), r.text("fingerprint"));
+  }
+  n_file_nodes = head[0];
   d.iteration = head[1];
   d.limiter_frozen = head[2] != 0;
   d.phi_valid = head[3] != 0;
   d.explicit_finish = head[5] != 0;
   d.newton_finish = head[6] != 0;
-  d.newton_switch_drop = values[4];
   d.first_residual = values[0];
   d.last_drop = values[1];
   d.mach = values[2];
   d.alpha_deg = values[3];
+  d.newton_switch_drop = values[4];
+}
+
+}  // namespace
+
+void write_checkpoint_file(const std::filesystem::path& file, const CheckpointData& d) {
+  const std::filesystem::path tmp = file.string() + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    if (!out) throw CheckpointError(fmt::format("{}: cannot write the checkpoint", tmp.string()));
+    Writer w(out);
+    const std::int64_t head[7] = {std::int64_t(d.w.size()), d.iteration, d.limiter_frozen, d.phi_valid, n_vars,
+                                  d.explicit_finish, d.newton_finish};
+    const double values[5] = {d.first_residual, d.last_drop, d.mach, d.alpha_deg, d.newton_switch_drop};
+    w.put(kMagic, sizeof kMagic);
+    w.put(head, sizeof head);
+    w.put(values, sizeof values);
+    const auto n_entries = std::uint32_t(d.fingerprint.size());
+    w.put(&n_entries, sizeof n_entries);
+    for (const auto& [key, value] : d.fingerprint) {
+      w.text(key);
+      w.text(value);
+    }
+    w.put(d.w.data(), d.w.size() * sizeof(Conserved));
+    w.put(d.phi.data(), d.phi.size() * sizeof(Primitive));
+    const std::uint64_t sum = w.hash.h;
+    out.write(reinterpret_cast<const char*>(&sum), sizeof sum);
+    out.close();  // flushes: a full disk shows here
+    if (!out) {
+      std::error_code ec;
+      std::filesystem::remove(tmp, ec);
+      throw CheckpointError(fmt::format("{}: write failed (disk full?); the previous checkpoint is kept", tmp.string()));
+    }
+  }
+  std::filesystem::rename(tmp, file);
+}
+
+Fingerprint read_checkpoint_fingerprint(const std::filesystem::path& file) {
+  Reader r(file);
+  CheckpointData d;
+  std::int64_t n_file_nodes = 0;
+  read_front(r, d, n_file_nodes);
+  return d.fingerprint;
+}
+
+CheckpointData read_checkpoint_file(const std::filesystem::path& file, std::int64_t n_nodes) {
+  Reader r(file);
+  CheckpointData d;
+  std::int64_t n_file = 0;
+  read_front(r, d, n_file);
+  const std::uintmax_t per_node = sizeof(Conserved) + sizeof(Primitive);
+  if (std::uintmax_t(n_file) > (r.size - r.pos) / per_node || r.size - r.pos != std::uintmax_t(n_file) * per_node + 8)
+    r.fail(fmt::format("{} bytes, but a checkpoint of {} nodes has {} (truncated or damaged)", r.size, n_file,
+                       r.pos + std::uintmax_t(n_file) * per_node + 8));
+  if (n_file != n_nodes) r.fail(fmt::format("checkpoint has {} nodes, the mesh has {}", n_file, n_nodes));
+  d.w.resize(std::size_t(n_nodes));
+  d.phi.resize(std::size_t(n_nodes));
+  r.get(d.w.data(), d.w.size() * sizeof(Conserved), "states");
+  r.get(d.phi.data(), d.phi.size() * sizeof(Primitive), "limiter");
+  const std::uint64_t expected = r.hash.h;
+  std::uint64_t sum = 0;
+  r.get(&sum, sizeof sum, "checksum");
+  if (sum != expected) r.fail("checksum mismatch: the checkpoint is damaged");
   return d;
 }
 

@@ -1,9 +1,13 @@
 #include "cfd/solver/output.hpp"
 
 #include <fmt/core.h>
-#include <fmt/os.h>
+#include <fmt/format.h>
 
+#include <cerrno>
 #include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <iterator>
 #include <stdexcept>
 #include <vector>
 
@@ -11,13 +15,49 @@
 
 namespace cfd::solver {
 namespace {
-fmt::ostream open(const std::filesystem::path& file) {
-  try {
-    return fmt::output_file(file.string());
-  } catch (const std::exception& e) {
-    throw std::runtime_error(fmt::format("cfd solver: {}: cannot write: {}", file.string(), e.what()));
+/// A result file written through FILE.tmp: print() buffers, close() checks that every byte was
+/// written (a full disk) and renames; a failure is a runtime_error naming the file, the temporary
+/// removed. (fmt::ostream would throw from its destructor, during unwinding: a crash.)
+class CheckedFile {
+ public:
+  explicit CheckedFile(const std::filesystem::path& file)
+      : file_(file), tmp_(file.string() + ".tmp"), f_(std::fopen(tmp_.c_str(), "w")) {
+    if (!f_) throw std::runtime_error(fmt::format("cfd solver: {}: cannot write: {}", tmp_.string(), std::strerror(errno)));
   }
-}
+  CheckedFile(const CheckedFile&) = delete;
+  ~CheckedFile() {
+    if (!f_) return;
+    std::fclose(f_);
+    std::error_code ec;
+    std::filesystem::remove(tmp_, ec);
+  }
+  template <class... T>
+  void print(fmt::format_string<T...> format, T&&... args) {
+    fmt::format_to(std::back_inserter(buf_), format, std::forward<T>(args)...);
+    if (buf_.size() > (1u << 16)) flush();
+  }
+  void close() {
+    flush();
+    const bool failed = failed_ || std::fclose(f_) != 0;
+    f_ = nullptr;
+    if (failed) {
+      std::error_code ec;
+      std::filesystem::remove(tmp_, ec);
+      throw std::runtime_error(fmt::format("cfd solver: {}: write failed (disk full?)", file_.string()));
+    }
+    std::filesystem::rename(tmp_, file_);
+  }
+
+ private:
+  void flush() {
+    if (buf_.size() && std::fwrite(buf_.data(), 1, buf_.size(), f_) != buf_.size()) failed_ = true;
+    buf_.clear();
+  }
+  std::filesystem::path file_, tmp_;
+  std::FILE* f_;
+  fmt::memory_buffer buf_;
+  bool failed_ = false;
+};
 }  // namespace
 
 void write_solution_vtu(const std::filesystem::path& file, const Level& level, std::span<const Conserved> w,
@@ -25,7 +65,7 @@ void write_solution_vtu(const std::filesystem::path& file, const Level& level, s
   const auto& m = *level.mesh;
   const auto& t = m.topology();
   constexpr int vtk_hexahedron = 12, vtk_wedge = 13;
-  auto out = open(file);
+  CheckedFile out(file);
   const std::size_t n_cells = t.hexahedra.size() + t.prisms.size();
   out.print("<?xml version=\"1.0\"?>\n<VTKFile type=\"UnstructuredGrid\" version=\"1.0\" byte_order=\"LittleEndian\" "
             "header_type=\"UInt64\">\n<UnstructuredGrid><Piece NumberOfPoints=\"{}\" NumberOfCells=\"{}\">\n",
@@ -60,13 +100,14 @@ void write_solution_vtu(const std::filesystem::path& file, const Level& level, s
   });
   scalar("Cp", [&](const Conserved& c) { return pressure_coefficient(c, inf); });
   out.print("</PointData>\n</Piece></UnstructuredGrid></VTKFile>\n");
+  out.close();
 }
 
 void write_surface_cp(const std::filesystem::path& file, const Level& level, std::span<const Conserved> w,
                       const FreeStream& inf) {
   const auto& m = *level.mesh;
   const auto& t = m.topology();
-  auto out = open(file);
+  CheckedFile out(file);
   out.print("node,layer,x,y,z,cp\n");
   const auto bv = m.boundary_vertices();
   const auto x = m.coordinates();
@@ -76,6 +117,7 @@ void write_surface_cp(const std::filesystem::path& file, const Level& level, std
     out.print("{},{},{:.9g},{:.9g},{:.9g},{:.9g}\n", i, t.node_layer[i], x[i].x(), x[i].y(), x[i].z(),
               pressure_coefficient(w[i], inf));
   }
+  out.close();
 }
 
 }  // namespace cfd::solver

@@ -3,8 +3,10 @@
 #include "aerobif/cfd_case.hpp"
 
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <regex>
 #include <set>
 #include <sstream>
@@ -310,6 +312,89 @@ CfdCase load_cfd_case(const std::string& path, const std::vector<std::string>& s
     *resolved = os.str();
   }
   return c;
+}
+
+cs::Fingerprint solution_fingerprint(const CfdCase& c) {
+  cs::Fingerprint f;
+  auto add = [&](std::string key, auto value) { f.emplace_back(std::move(key), fmt::format("{}", value)); };
+  // Mesh. The section by name and by its coordinates (a section_file may change under its name).
+  std::uint64_t h = 14695981039346656037ull;  // FNV-1a 64 of the coordinates' bytes
+  for (const cm::Vec2& p : c.section.points)
+    for (const double v : {p.x(), p.y()}) {
+      unsigned char b[sizeof v];
+      std::memcpy(b, &v, sizeof v);
+      for (unsigned char x : b) h = (h ^ x) * 1099511628211ull;
+    }
+  add("cfd.mesh.section", c.section.name);
+  add("cfd.mesh.section (coordinates)", fmt::format("{} points, FNV-1a {:016x}", c.section.size(), h));
+  const cm::LayerSettings& layer = c.quasi_2d ? c.slab.layer : c.wing.layer;
+  add("cfd.mesh.o_grid_cells", layer.o_grid.n_normal);
+  add("cfd.mesh.first_height", layer.o_grid.first_height);
+  add("cfd.mesh.growth", layer.o_grid.growth);
+  add("cfd.mesh.far_field_radius", layer.far_field_radius);
+  add("cfd.mesh.far_size", layer.far_size);
+  add("cfd.mesh.quasi_2d", c.quasi_2d);
+  if (c.quasi_2d) {
+    add("cfd.mesh.chord", c.slab.chord);
+    add("cfd.mesh.slab_thickness", c.slab.thickness);
+    add("cfd.mesh.slab_layers", c.slab.n_layers);
+  } else {
+    add("cfd.mesh.chord", c.stations.front().chord);
+    add("cfd.mesh.semi_span", c.stations.back().y);
+    add("cfd.mesh.tip_chord", c.stations.back().chord);
+    add("cfd.mesh.tip_twist_deg", c.stations.back().twist_deg);
+    add("cfd.mesh.sweep_deg", c.stations.front().sweep_deg);
+    add("cfd.mesh.dihedral_deg", c.stations.front().dihedral_deg);
+    add("cfd.mesh.wing_layers", c.wing.n_wing_layers);
+    add("cfd.mesh.beyond_layers", c.wing.n_beyond_layers);
+    add("cfd.mesh.tip_clustering", c.wing.tip_clustering);
+  }
+  // Flow.
+  add("cfd.flow.mach", c.inf.mach);
+  add("cfd.flow.alpha_deg", c.inf.alpha_deg);
+  add("gamma (ratio of specific heats, built in)", cs::gamma_gas);
+  // Scheme: the discrete equations whose steady solution the checkpoint approaches.
+  add("cfd.solver.flux", c.residual.flux == cs::FluxScheme::jst ? "jst" : "roe");
+  if (c.residual.flux == cs::FluxScheme::jst) {
+    add("cfd.solver.jst_k2", c.residual.jst_k2);
+    add("cfd.solver.jst_k4", c.residual.jst_k4);
+  }
+  add("cfd.solver.order", c.residual.order);
+  add("cfd.solver.limiter", c.residual.limiter == cs::Limiter::none ? "none" : "venkatakrishnan");
+  add("cfd.solver.limiter_k", c.residual.limiter_k);
+  add("cfd.solver.entropy_fix", c.residual.entropy_fix);
+  // Reference: does not change the flow, but history.csv's CL, CD, CM columns (kept across a restart).
+  add("cfd.reference.area", c.ref.area);
+  add("cfd.reference.chord", c.ref.chord);
+  add("cfd.reference.moment_center",
+      fmt::format("[{}, {}, {}]", c.ref.moment_center.x(), c.ref.moment_center.y(), c.ref.moment_center.z()));
+  return f;
+}
+
+void check_fingerprint(const std::string& file, const cs::Fingerprint& stored, const cs::Fingerprint& current) {
+  auto find = [](const cs::Fingerprint& f, const std::string& key) -> const std::string* {
+    for (const auto& [k, v] : f)
+      if (k == key) return &v;
+    return nullptr;
+  };
+  std::vector<std::string> keys;
+  for (const auto& [k, v] : current)
+    if (const std::string* s = find(stored, k); !s || *s != v) keys.push_back(k);
+  for (const auto& [k, v] : stored)
+    if (!find(current, k)) keys.push_back(k);
+  if (keys.empty()) return;
+  auto value = [&](const cs::Fingerprint& f, const std::string& k) {
+    const std::string* s = find(f, k);
+    return s ? *s : std::string("(not set)");
+  };
+  std::string was, is;
+  for (const std::string& k : keys) {
+    was += fmt::format("{}{}", was.empty() ? "" : ", ", keys.size() > 1 ? k + " = " + value(stored, k) : value(stored, k));
+    is += fmt::format("{}{}", is.empty() ? "" : ", ", keys.size() > 1 ? k + " = " + value(current, k) : value(current, k));
+  }
+  throw InputError(file, fmt::format("{}", fmt::join(keys, ", ")),
+                   fmt::format("the checkpoint was computed with {}, the case says {} (a restart would mix two "
+                               "cases: run without --restart)", was, is));
 }
 
 }  // namespace aerobif

@@ -2,6 +2,8 @@
 #include "aerobif/cmd_cfd.hpp"
 
 #include <atomic>
+#include <algorithm>
+#include <charconv>
 #include <chrono>
 #include <cmath>
 #include <csignal>
@@ -35,8 +37,42 @@ namespace cm = cfd::mesh;
 namespace cs = cfd::solver;
 namespace cp = cfd::parallel;
 
+constexpr const char* kHistoryHeader = "iteration,rho_l2,drop,CL,CD,CM,seconds";
+
 std::atomic<bool> g_interrupted{false};
 extern "C" void on_sigint_cfd(int) { g_interrupted = true; }
+
+/// SIGINT, SIGTERM (a batch scheduler's time limit) and SIGHUP all stop the run the same way, from
+/// the start (meshing included) to the end; the previous handlers come back on every way out.
+struct InterruptHandlers {
+  static constexpr int signals[3] = {SIGINT, SIGTERM, SIGHUP};
+  void (*previous[3])(int);
+  InterruptHandlers() {
+    g_interrupted = false;
+    for (int k = 0; k < 3; ++k) previous[k] = std::signal(signals[k], on_sigint_cfd);
+  }
+  ~InterruptHandlers() {
+    for (int k = 0; k < 3; ++k) std::signal(signals[k], previous[k]);
+  }
+};
+
+/// What a run writes into its directory. A new run removes them first, so that a run killed before
+/// its end cannot be mistaken for the previous one (nor --restart pick up that one's checkpoint);
+/// a restart removes the results (not checkpoint, history, case) once its checkpoint is accepted.
+/// std::filesystem::remove removes a symbolic link, never what it points to, and no directory is
+/// entered (a non-empty directory of such a name is an error).
+void remove_previous(const fs::path& dir, bool results_only) {
+  for (const char* name : {"forces.json", "surface_cp.csv", "solution.vtu", "solution.cgns", "checkpoint.bin",
+                           "history.csv", "case.toml"}) {
+    const std::string n = name;
+    if (results_only && (n == "checkpoint.bin" || n == "history.csv" || n == "case.toml")) continue;
+    for (const fs::path& f : {dir / n, dir / (n + ".tmp")}) {
+      std::error_code ec;
+      fs::remove(f, ec);
+      if (ec) throw InputError(f.string(), "--out", fmt::format("cannot remove the previous run's file: {}", ec.message()));
+    }
+  }
+}
 
 json span_json(const cs::Forces& f) {
   json a = json::array();
@@ -141,11 +177,13 @@ int run_cfd_on_ranks(const CfdOptions& opt) {
   const bool root = rank == 0;
   const std::string& path = opt.case_file;
   std::string resolved;
-  const CfdCase c = load_cfd_case(path, opt.set, &resolved);
+  CfdCase c = load_cfd_case(path, opt.set, &resolved);  // not const: the Gmsh runs get the interrupt flag
   const fs::path dir = opt.out_dir.empty() ? fs::path("runs") / c.name : fs::path(opt.out_dir);
   const fs::path checkpoint = dir / "checkpoint.bin";
   if (opt.restart && !fs::exists(checkpoint))
     throw InputError(checkpoint.string(), "--restart", "no checkpoint to restart from");
+  const InterruptHandlers handlers;
+  if (root && !opt.restart && fs::is_directory(dir)) remove_previous(dir, false);
 
   const auto t_start = std::chrono::steady_clock::now();
   auto seconds = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count(); };
@@ -154,12 +192,21 @@ int run_cfd_on_ranks(const CfdOptions& opt) {
   std::optional<cm::MeshLayout> layout;
   std::optional<cm::BuiltMesh> built;
   std::string mesh_error;
+  bool mesh_interrupted = false;
+  c.slab.layer.gmsh.interrupted = c.wing.layer.gmsh.interrupted = &g_interrupted;
   try {
     layout.emplace(c.quasi_2d ? cm::slab_layout(c.section, c.slab)
                               : cm::wing_layout(c.section, cm::Planform(c.stations), c.wing));
     if (root) built.emplace(cm::build_mesh(*layout));
   } catch (const cm::MeshError& e) {
     mesh_error = e.what();
+  } catch (const cm::MeshInterrupted&) {
+    mesh_interrupted = true;
+  }
+  if (cp::max_over_ranks(mesh_interrupted || g_interrupted ? 1.0 : 0.0) > 0) {
+    if (root) fmt::print(stderr, "aerobif cfd: interrupted during meshing (nothing written{})\n",
+                         opt.restart ? "; the checkpoint is kept" : "");
+    return exit_partial;
   }
   throw_if_any_rank_failed(path, mesh_error);
   RankPart part = split_for_ranks(path, *layout, rank, n_ranks);
@@ -169,10 +216,7 @@ int run_cfd_on_ranks(const CfdOptions& opt) {
   const double t_mesh = seconds();
   const cm::EdgeMesh& mesh = n_ranks > 1 ? *part.mesh : built->mesh;
   const std::size_t n_global_edges = root ? built->mesh.edges().size() : 0;
-  if (root) {
-    fs::create_directories(dir);
-    write_atomically(dir / "case.toml", resolved);
-  }
+  if (root) fs::create_directories(dir);
 
   cs::Level level(mesh);
   std::unique_ptr<cs::Halo> halo;
@@ -193,8 +237,13 @@ int run_cfd_on_ranks(const CfdOptions& opt) {
 
   cs::SteadySolver solver(level, c.inf, c.residual, c.steady);
   solver.initialise_free_stream();
+  // What defines the solution (cfd_case.hpp says what may change across a restart), with the mesh's counts.
+  cs::Fingerprint fingerprint = solution_fingerprint(c);
+  fingerprint.emplace_back("mesh nodes", std::to_string(n_global_nodes));
+  fingerprint.emplace_back("mesh layers", std::to_string(n_layers));
   if (opt.restart) {
     try {
+      check_fingerprint(checkpoint.string(), cs::read_checkpoint_fingerprint(checkpoint), fingerprint);
       cs::CheckpointData d = cs::read_checkpoint_file(checkpoint, n_global_nodes);
       if (n_ranks > 1) {  // this rank's layers (halo included) out of the global file
         d.w = std::vector<cs::Conserved>(d.w.begin() + first_node, d.w.begin() + first_node + mesh.n_nodes());
@@ -202,11 +251,14 @@ int run_cfd_on_ranks(const CfdOptions& opt) {
       }
       solver.restore(std::move(d));
     } catch (const cs::CheckpointError& e) {
-      throw InputError(checkpoint.string(), "--restart", e.what());
+      std::string why = e.what();  // "FILE: reason" (or the reason alone)
+      if (why.rfind(checkpoint.string() + ": ", 0) == 0) why.erase(0, checkpoint.string().size() + 2);
+      throw InputError(checkpoint.string(), "--restart", why);
     }
   }
   auto save_checkpoint = [&] {
     cs::CheckpointData d = solver.checkpoint();
+    d.fingerprint = fingerprint;
     if (n_ranks > 1) {
       d.w = gather_owned(d.w, level);
       d.phi = gather_owned(d.phi, level);
@@ -229,21 +281,49 @@ int run_cfd_on_ranks(const CfdOptions& opt) {
   std::ofstream hist;
   if (root && append) {
     // Rows written after the checkpoint would come again: keep those up to its iteration only.
+    // Every row is checked: a damaged history is bad input naming the line, never a crash.
+    const std::string file = (dir / "history.csv").string();
     std::ifstream in(dir / "history.csv");
     std::string kept, line;
-    for (bool header = true; std::getline(in, line); header = false)
-      if (header || (!line.empty() && std::stol(line.substr(0, line.find(','))) <= solver.iteration())) kept += line + "\n";
+    long previous = 0;
+    for (long n = 1; std::getline(in, line); ++n) {
+      auto bad = [&](const std::string& why) { throw InputError(file, fmt::format("line {}", n), why); };
+      if (n == 1) {
+        if (line != kHistoryHeader) bad(fmt::format("expected the header \"{}\"", kHistoryHeader));
+        kept += line + "\n";
+        continue;
+      }
+      if (line.empty()) bad("an empty line");
+      if (std::count(line.begin(), line.end(), ',') != 6) bad("expected 7 comma-separated values");
+      long it = -1;
+      const char* end = line.data() + line.find(',');
+      const auto [ptr, ec] = std::from_chars(line.data(), end, it);
+      if (ec != std::errc() || ptr != end || it < 1)
+        bad(fmt::format("expected an iteration number >= 1, got \"{}\"", line.substr(0, line.find(','))));
+      if (it <= previous) bad(fmt::format("iteration {} after iteration {}", it, previous));
+      previous = it;
+      if (it <= solver.iteration()) kept += line + "\n";  // rows after the checkpoint come again
+    }
+    if (in.bad()) throw InputError(file, "--restart", "cannot read");
     in.close();
     write_atomically(dir / "history.csv", kept);
   }
+  // Checkpoint and history accepted: the results of the state restarted from go (they are rewritten at the end).
+  if (root && opt.restart) remove_previous(dir, true);
+  if (root) write_atomically(dir / "case.toml", resolved);
   if (root) {
     hist.open(dir / "history.csv", append ? std::ios::app : std::ios::trunc);
     if (!hist) throw InputError((dir / "history.csv").string(), "--out", "cannot write");
-    if (!append) hist << "iteration,rho_l2,drop,CL,CD,CM,seconds\n";
+    if (!append) hist << kHistoryHeader << "\n";
   }
+  // A failed write (a full disk) names the file: exit 1, the last good checkpoint is kept.
+  auto check_history = [&] {
+    if (root && !hist) {
+      fmt::print(stderr, "aerobif cfd: {}: write failed (disk full?)\n", (dir / "history.csv").string());
+      cp::abort_all(exit_internal);
+    }
+  };
 
-  g_interrupted = false;
-  std::signal(SIGINT, on_sigint_cfd);
   std::string stop_reason;
   int status = exit_ok;
   const double t_solve0 = seconds();
@@ -268,7 +348,6 @@ int run_cfd_on_ranks(const CfdOptions& opt) {
       stop_reason = fmt::format("{}; the last good checkpoint is kept ({})", e.what(),
                                 fs::exists(checkpoint) ? checkpoint.string() : "none written yet");
       status = exit_partial;
-      std::signal(SIGINT, SIG_DFL);
       if (root) {
         hist.flush();
         fmt::print(stderr, "aerobif cfd: {}\n", stop_reason);
@@ -285,6 +364,7 @@ int run_cfd_on_ranks(const CfdOptions& opt) {
     hist << fmt::format("{},{:.9e},{:.9e},{:.9g},{:.9g},{:.9g},{:.4f}\n", rep.iteration, rep.rho_l2, rep.drop, forces.CL,
                         forces.CD, forces.CM, seconds() - t_solve0);
     hist.flush();
+    check_history();
     if (!opt.quiet && (rep.iteration % c.print_every == 0 || rep.iteration == 1 || rep.newton))
       fmt::print("  {:6d}  rho L2 {:.3e}  drop {:.3e}  CL {:.5f}  CD {:.5f}  CM {:.5f}{}\n", rep.iteration, rep.rho_l2,
                  rep.drop, forces.CL, forces.CD, forces.CM,
@@ -293,7 +373,6 @@ int run_cfd_on_ranks(const CfdOptions& opt) {
     if (!opt.quiet) std::fflush(stdout);
     if (rep.iteration % c.checkpoint_every == 0) save_checkpoint();
   }
-  std::signal(SIGINT, SIG_DFL);
   const double t_solve = seconds() - t_solve0;
   save_checkpoint();
   // Memory: the sum over ranks, and the largest rank (rank 0 also holds the whole mesh to write it).
@@ -326,6 +405,8 @@ int run_cfd_on_ranks(const CfdOptions& opt) {
   j["iterations"] = solver.iteration();
   j["residual_drop"] = number_or_null(solver.last_drop());
   j["converged"] = solver.converged();
+  // "complete" only for a converged solution; absent while running (removed at the start).
+  j["status"] = solver.converged() ? "complete" : "partial";
   j["reference"] = {{"area", c.ref.area},
                     {"chord", c.ref.chord},
                     {"moment_center", {c.ref.moment_center.x(), c.ref.moment_center.y(), c.ref.moment_center.z()}}};

@@ -9,9 +9,12 @@
 // CM, iterations, residual_drop, converged, span loading per layer), DIR/surface_cp.csv (Cp per
 // wall node), DIR/solution.vtu (ParaView: density, velocity, pressure, Mach, Cp), DIR/case.toml
 // (the case as resolved, --set applied) and DIR/checkpoint.bin (every solver.checkpoint_every
-// iterations and at the end; only good states). Exit codes: 0 converged, 2 bad input (one line
-// FILE: KEY: reason), 3 stopped early (max_iterations without the residual drop, divergence with
-// the last good checkpoint kept, or Ctrl-C), 1 internal error.
+// iterations and at the end; only good states; with the fingerprint of the case, so --restart
+// refuses another case's). A new run first removes the previous run's files; forces.json is
+// written at the end only ("status": "complete" | "partial"). Exit codes: 0 converged, 2 bad input
+// (one line FILE: KEY: reason), 3 stopped early (max_iterations without the residual drop,
+// divergence with the last good checkpoint kept, or SIGINT / SIGTERM / SIGHUP, meshing included),
+// 1 internal error (a failed write names the file).
 #pragma once
 #include <string>
 #include <vector>
