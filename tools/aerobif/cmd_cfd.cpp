@@ -6,7 +6,6 @@
 #include <charconv>
 #include <chrono>
 #include <cmath>
-#include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <fmt/format.h>
@@ -20,6 +19,8 @@
 
 #include "aerobif/cfd_case.hpp"
 #include "aerobif/input_error.hpp"
+#include "aerobif/run_directory_lock.hpp"
+#include "aerobif/stop_signals.hpp"
 #include "aerobif/output_files.hpp"
 #include "aerobif/version.hpp"
 #include "cfd/mesh/partition.hpp"
@@ -39,39 +40,22 @@ namespace cp = cfd::parallel;
 
 constexpr const char* kHistoryHeader = "iteration,rho_l2,drop,CL,CD,CM,seconds";
 
-std::atomic<bool> g_interrupted{false};
-extern "C" void on_sigint_cfd(int) { g_interrupted = true; }
+/// What a run writes into its directory. A new run removes them first (RunDirectoryLock), so that
+/// a run killed before its end cannot be mistaken for the previous one (nor --restart pick up that
+/// one's checkpoint); a restart removes the results (not checkpoint, history, case) once its
+/// checkpoint is accepted.
+const std::vector<std::string> kCfdFiles{"forces.json", "surface_cp.csv", "solution.vtu", "solution.cgns",
+                                         "checkpoint.bin", "history.csv", "case.toml"};
+const std::vector<std::string> kCfdResults{"forces.json", "surface_cp.csv", "solution.vtu", "solution.cgns"};
 
-/// SIGINT, SIGTERM (a batch scheduler's time limit) and SIGHUP all stop the run the same way, from
-/// the start (meshing included) to the end; the previous handlers come back on every way out.
-struct InterruptHandlers {
-  static constexpr int signals[3] = {SIGINT, SIGTERM, SIGHUP};
-  void (*previous[3])(int);
-  InterruptHandlers() {
-    g_interrupted = false;
-    for (int k = 0; k < 3; ++k) previous[k] = std::signal(signals[k], on_sigint_cfd);
-  }
-  ~InterruptHandlers() {
-    for (int k = 0; k < 3; ++k) std::signal(signals[k], previous[k]);
-  }
-};
-
-/// What a run writes into its directory. A new run removes them first, so that a run killed before
-/// its end cannot be mistaken for the previous one (nor --restart pick up that one's checkpoint);
-/// a restart removes the results (not checkpoint, history, case) once its checkpoint is accepted.
-/// std::filesystem::remove removes a symbolic link, never what it points to, and no directory is
-/// entered (a non-empty directory of such a name is an error).
-void remove_previous(const fs::path& dir, bool results_only) {
-  for (const char* name : {"forces.json", "surface_cp.csv", "solution.vtu", "solution.cgns", "checkpoint.bin",
-                           "history.csv", "case.toml"}) {
-    const std::string n = name;
-    if (results_only && (n == "checkpoint.bin" || n == "history.csv" || n == "case.toml")) continue;
+/// Removes `names` (and NAME.tmp) from `dir`: a symbolic link is removed, never what it points to.
+void remove_files(const fs::path& dir, const std::vector<std::string>& names) {
+  for (const std::string& n : names)
     for (const fs::path& f : {dir / n, dir / (n + ".tmp")}) {
       std::error_code ec;
       fs::remove(f, ec);
       if (ec) throw InputError(f.string(), "--out", fmt::format("cannot remove the previous run's file: {}", ec.message()));
     }
-  }
 }
 
 json span_json(const cs::Forces& f) {
@@ -182,8 +166,21 @@ int run_cfd_on_ranks(const CfdOptions& opt) {
   const fs::path checkpoint = dir / "checkpoint.bin";
   if (opt.restart && !fs::exists(checkpoint))
     throw InputError(checkpoint.string(), "--restart", "no checkpoint to restart from");
-  const InterruptHandlers handlers;
-  if (root && !opt.restart && fs::is_directory(dir)) remove_previous(dir, false);
+  const StopSignals stop_signals;  // Ctrl-C, SIGTERM, SIGHUP: stop at the next iteration (meshing included)
+  // Rank 0 takes the directory (created, locked; a new run removes an earlier run's files); every
+  // rank learns whether it could, so that none is left waiting in a collective.
+  std::optional<RunDirectoryLock> dir_lock;
+  std::optional<InputError> dir_refused;
+  if (root) try {
+      dir_lock.emplace(dir, opt.restart ? RunLayout{} : RunLayout{kCfdFiles, {}}, opt.force, "--out",
+                       joined_command(opt.argv));
+    } catch (const InputError& e) {
+      dir_refused = e;
+    }
+  if (cp::max_over_ranks(dir_refused ? 1.0 : 0.0) > 0) {
+    if (dir_refused) throw *dir_refused;
+    throw InputError("--out", dir.string(), "refused by rank 0");
+  }
 
   const auto t_start = std::chrono::steady_clock::now();
   auto seconds = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count(); };
@@ -193,7 +190,7 @@ int run_cfd_on_ranks(const CfdOptions& opt) {
   std::optional<cm::BuiltMesh> built;
   std::string mesh_error;
   bool mesh_interrupted = false;
-  c.slab.layer.gmsh.interrupted = c.wing.layer.gmsh.interrupted = &g_interrupted;
+  c.slab.layer.gmsh.interrupted = c.wing.layer.gmsh.interrupted = &stop_flag();
   try {
     layout.emplace(c.quasi_2d ? cm::slab_layout(c.section, c.slab)
                               : cm::wing_layout(c.section, cm::Planform(c.stations), c.wing));
@@ -203,7 +200,7 @@ int run_cfd_on_ranks(const CfdOptions& opt) {
   } catch (const cm::MeshInterrupted&) {
     mesh_interrupted = true;
   }
-  if (cp::max_over_ranks(mesh_interrupted || g_interrupted ? 1.0 : 0.0) > 0) {
+  if (cp::max_over_ranks(mesh_interrupted || stop_requested() ? 1.0 : 0.0) > 0) {
     if (root) fmt::print(stderr, "aerobif cfd: interrupted during meshing (nothing written{})\n",
                          opt.restart ? "; the checkpoint is kept" : "");
     return exit_partial;
@@ -309,7 +306,7 @@ int run_cfd_on_ranks(const CfdOptions& opt) {
     write_atomically(dir / "history.csv", kept);
   }
   // Checkpoint and history accepted: the results of the state restarted from go (they are rewritten at the end).
-  if (root && opt.restart) remove_previous(dir, true);
+  if (root && opt.restart) remove_files(dir, kCfdResults);
   if (root) write_atomically(dir / "case.toml", resolved);
   if (root) {
     hist.open(dir / "history.csv", append ? std::ios::app : std::ios::trunc);
@@ -336,7 +333,7 @@ int run_cfd_on_ranks(const CfdOptions& opt) {
       status = exit_partial;
       break;
     }
-    if (cp::max_over_ranks(g_interrupted ? 1.0 : 0.0) > 0) {
+    if (cp::max_over_ranks(stop_requested() ? 1.0 : 0.0) > 0) {
       stop_reason = fmt::format("interrupted at iteration {}", solver.iteration());
       status = exit_partial;
       break;

@@ -26,6 +26,7 @@ struct CfdOptions {
   std::string out_dir;           ///< "" = runs/<case name>
   std::vector<std::string> set;  ///< --set cfd.KEY=VALUE (dotted keys of the case file)
   bool quiet = false;
+  bool force = false;  ///< --force: replace same-named files in a directory not aerobif's
   bool restart = false;          ///< start from DIR/checkpoint.bin
   std::vector<std::string> argv;
 };

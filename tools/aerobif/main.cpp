@@ -160,6 +160,7 @@ int main(int argc, char** argv) {
   cf->add_option("--out", cfd.out_dir, "run directory (default: runs/<case name>)");
   cf->add_option("--set", cfd.set, "override a dotted key of the [cfd] table (e.g. cfd.flow.mach=0.7); repeatable");
   cf->add_flag("--restart", cfd.restart, "continue from the run directory's checkpoint.bin");
+  cf->add_flag("--force", cfd.force, force_help);
   cf->add_flag("--quiet,-q", cfd.quiet, "no residual history and no summary on the terminal");
   // ---- end cfd ----
 

@@ -8,10 +8,12 @@ namespace {
 
 constexpr int kSignals[] = {SIGINT, SIGTERM, SIGHUP};
 std::atomic<int> g_stop_signal{0};
+std::atomic<bool> g_stop_flag{false};
 struct sigaction g_previous[3];
 
 extern "C" void on_stop_signal(int sig) {
   g_stop_signal.store(sig);
+  g_stop_flag.store(true);
   // The next one of these ends the process: a stop that hangs can still be overruled.
   struct sigaction dfl {};
   dfl.sa_handler = SIG_DFL;
@@ -37,6 +39,8 @@ StopSignals::~StopSignals() {
 }
 
 bool stop_requested() { return g_stop_signal.load() != 0; }
+
+const std::atomic<bool>& stop_flag() { return g_stop_flag; }
 
 const char* stop_signal_name() {
   switch (g_stop_signal.load()) {
