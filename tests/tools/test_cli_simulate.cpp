@@ -156,7 +156,7 @@ TEST_CASE("bad simulate tables are one-line errors with exit code 2") {
              {"case.toml: simulate.rtol: must lie in [1e-14, 0.1]"});
   expect_bad("atol", replaced(kHopf, "perturb = 0.05", "perturb = 0.05\natol = 0"), {"case.toml: simulate.atol: must be > 0"});
   expect_bad("max_steps", replaced(kHopf, "perturb = 0.05", "perturb = 0.05\nmax_steps = 0"),
-             {"case.toml: simulate.max_steps: must be at least 1"});
+             {"case.toml: simulate.max_steps: must lie in [1, 1000000000000] (got 0)"});
   expect_bad("max_step", replaced(kHopf, "perturb = 0.05", "perturb = 0.05\nmax_step = -1"),
              {"case.toml: simulate.max_step: must be > 0"});
   // x' = 1 + x² has no equilibrium: perturb cannot start.
