@@ -4,7 +4,7 @@
 include(${doctest_DIR}/doctest.cmake)
 
 add_library(test_main STATIC test_main.cpp)
-target_link_libraries(test_main PUBLIC doctest::doctest)
+target_link_libraries(test_main PUBLIC doctest::doctest fmt::fmt)  # fmt: tests/approx_rel.hpp
 
 function(aerobif_test_area area)
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/*.cpp)
@@ -14,7 +14,8 @@ function(aerobif_test_area area)
   add_executable(test_${area} ${sources})
   target_link_libraries(test_${area} PRIVATE test_main ${ARGN})
   target_include_directories(test_${area} PRIVATE ${PROJECT_SOURCE_DIR})
-  doctest_discover_tests(test_${area} TEST_PREFIX "${area}: " PROPERTIES LABELS ${area}
+  # SKIP_RETURN_CODE: a test case that calls aerobif_test::skip (tests/skip.hpp) shows as skipped.
+  doctest_discover_tests(test_${area} TEST_PREFIX "${area}: " PROPERTIES LABELS ${area} SKIP_RETURN_CODE 77
                          WORKING_DIRECTORY ${PROJECT_BINARY_DIR})
 endfunction()
 
@@ -62,7 +63,7 @@ if(TARGET test_cfd)
                "cfd-validation-long: NACA 0012 M 0.5 CD falls at second order on the coarsest slabs"
                "cfd-validation-long: Goland wing at M 0.7 converges with CL within 5 percent of Helmbold and the span loading falls to zero at the tip"
                # tests/cfd/test_multigrid.cpp (cfd/README.md "Multigrid")
-               "cfd-multigrid-long: cycles and work units and seconds to 1e-8 on the CI slab for 1 to 3 levels V and W")
+               "cfd-multigrid-long: multigrid of 1 to 3 levels V and W reaches 1e-8 on the CI slab with the single-grid CL and 3-level W in 1.6x fewer work units")
     string(REGEX REPLACE "^cfd-[a-z]+-long: " "" short "${name}")
     add_test(NAME "long: cfd ${short}" COMMAND test_cfd --no-skip "-tc=${name}")
     set_tests_properties("long: cfd ${short}" PROPERTIES LABELS long TIMEOUT 3600)
@@ -74,10 +75,25 @@ add_test(NAME "names: test cases are filter-safe"
 set_tests_properties("names: test cases are filter-safe" PROPERTIES LABELS deps)
 
 # Long validation runs (label "long", not in the default suite): `tools/test -L long`.
+# Each runs through tests/check_run.py, which checks the exit code (0) and then the published numbers
+# of the case in its diagram.json / sweep.json / verify.json (the expectations, with their sources and
+# tolerances, are in the script: `tests/check_run.py --list`). Standard-library Python 3.
+find_program(AEROBIF_PYTHON3 NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(NOT AEROBIF_PYTHON3)
+  find_program(AEROBIF_PYTHON3 NAMES python3)
+endif()
+set(check_run ${AEROBIF_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/check_run.py)
+# The checker itself, in the default suite: it must reject a run whose numbers are wrong (a doctored
+# diagram.json, sweep.json and verify.json of the right shape) and accept the right ones.
+add_test(NAME "check_run: the long-run checker rejects doctored numbers"
+         COMMAND ${AEROBIF_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/check_run.py --self-test)
+set_tests_properties("check_run: the long-run checker rejects doctored numbers" PROPERTIES LABELS deps)
+
 # The paper's configurations with the default (converged) 4+4+4 modes, LCO branches included.
 foreach(case hgw-fig7a hgw-fig7b hgw-fig10-ar33 hgw-fig10-ar40)
   add_test(NAME "long: diagram ${case}"
-           COMMAND aerobif diagram ${PROJECT_SOURCE_DIR}/models/cases/${case}.toml
+           COMMAND ${check_run} "diagram ${case}" ${PROJECT_BINARY_DIR}/long-runs/${case} --
+                   $<TARGET_FILE:aerobif> diagram ${PROJECT_SOURCE_DIR}/models/cases/${case}.toml
                    --out ${PROJECT_BINARY_DIR}/long-runs/${case} --quiet --no-plot)
   set_tests_properties("long: diagram ${case}" PROPERTIES LABELS long TIMEOUT 3600)
 endforeach()
@@ -85,34 +101,41 @@ endforeach()
 # Two-parameter sweep of the HGW (the paper's Fig. 9, targets row 14) with the default 4+4+4
 # modes: three alpha0 members in parallel (the case file itself uses 2+2+2 to run in seconds).
 add_test(NAME "long: sweep hgw-sweep-betaeta with 4+4+4 modes"
-         COMMAND aerobif sweep ${PROJECT_SOURCE_DIR}/models/cases/hgw-sweep-betaeta.toml
+         COMMAND ${check_run} "sweep hgw-sweep-betaeta" ${PROJECT_BINARY_DIR}/long-runs/hgw-sweep-betaeta --
+                 $<TARGET_FILE:aerobif> sweep ${PROJECT_SOURCE_DIR}/models/cases/hgw-sweep-betaeta.toml
                  --set model.options.modes_v=4 --set model.options.modes_w=4 --set model.options.modes_phi=4
                  --out ${PROJECT_BINARY_DIR}/long-runs/hgw-sweep-betaeta --quiet --no-plot)
 set_tests_properties("long: sweep hgw-sweep-betaeta with 4+4+4 modes" PROPERTIES LABELS long TIMEOUT 3600)
 # Hopf curves at alpha0 = 2.8 with the LPC curves born at their GH points (about 3 min of CPU); exit 0
 # means no curve stopped early.
 add_test(NAME "long: sweep hgw-sweep-hysteresis"
-         COMMAND aerobif sweep ${PROJECT_SOURCE_DIR}/models/cases/hgw-sweep-hysteresis.toml
+         COMMAND ${check_run} "sweep hgw-sweep-hysteresis" ${PROJECT_BINARY_DIR}/long-runs/hgw-sweep-hysteresis --
+                 $<TARGET_FILE:aerobif> sweep ${PROJECT_SOURCE_DIR}/models/cases/hgw-sweep-hysteresis.toml
                  --out ${PROJECT_BINARY_DIR}/long-runs/hgw-sweep-hysteresis --quiet --no-plot)
 set_tests_properties("long: sweep hgw-sweep-hysteresis" PROPERTIES LABELS long TIMEOUT 3600)
 
 # Verification by a second method (issue 4): labelled LCO points of those diagrams checked by time
-# integration, each after its diagram (fixture): start on the stored orbit, "verdict: confirmed"
-# when the settled period and every peak-to-peak amplitude agree with the orbit to 1e-3 (measured:
-# 1e-5). A few seconds each; notebooks-data/verify_lco.md has the full comparison.
+# integration, each after its diagram (fixture): start on the stored orbit; check_run.py asks exit 0,
+# verify.json's verdict "confirmed" with the settled period and every peak-to-peak amplitude within
+# 1e-3 of the orbit (measured: 1e-5), and the point at its published speed. A few seconds each;
+# notebooks-data/verify_lco.md has the full comparison.
 foreach(case hgw-fig7b hgw-fig10-ar33 hgw-fig10-ar40)
   set_tests_properties("long: diagram ${case}" PROPERTIES FIXTURES_SETUP long-diagram-${case})
 endforeach()
 foreach(point hgw-fig7b/LPC1 hgw-fig7b/LPC5 hgw-fig10-ar33/EP2 hgw-fig10-ar40/NS1)
   string(REPLACE "/" ";" parts ${point})
   list(GET parts 0 case)
+  list(GET parts 1 label)
   add_test(NAME "long: verify ${point}"
-           COMMAND aerobif verify ${PROJECT_BINARY_DIR}/long-runs/${point} --no-plot)
+           COMMAND ${check_run} "verify ${point}" ${PROJECT_BINARY_DIR}/long-runs/${case}/verify-${label} --
+                   $<TARGET_FILE:aerobif> verify ${PROJECT_BINARY_DIR}/long-runs/${point} --no-plot)
   set_tests_properties("long: verify ${point}" PROPERTIES LABELS long TIMEOUT 3600
-                       FIXTURES_REQUIRED long-diagram-${case} PASS_REGULAR_EXPRESSION "verdict: confirmed")
+                       FIXTURES_REQUIRED long-diagram-${case})
 endforeach()
 # A point between labels, from the perturbed equilibrium (Fig. 10 AR 33 at 72.2 ft/s).
 add_test(NAME "long: verify hgw-fig10-ar33 branch 2 at V = 22 m/s"
-         COMMAND aerobif verify ${PROJECT_BINARY_DIR}/long-runs/hgw-fig10-ar33 --branch 2 --p 22 --no-plot)
+         COMMAND ${check_run} "verify hgw-fig10-ar33 branch 2 at V = 22 m/s"
+                 ${PROJECT_BINARY_DIR}/long-runs/hgw-fig10-ar33/verify-b2-p22 --
+                 $<TARGET_FILE:aerobif> verify ${PROJECT_BINARY_DIR}/long-runs/hgw-fig10-ar33 --branch 2 --p 22 --no-plot)
 set_tests_properties("long: verify hgw-fig10-ar33 branch 2 at V = 22 m/s" PROPERTIES LABELS long TIMEOUT 3600
-                     FIXTURES_REQUIRED long-diagram-hgw-fig10-ar33 PASS_REGULAR_EXPRESSION "verdict: confirmed")
+                     FIXTURES_REQUIRED long-diagram-hgw-fig10-ar33)

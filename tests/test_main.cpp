@@ -1,2 +1,52 @@
-#define DOCTEST_CONFIG_IMPLEMENT_WITH_MAIN
+// doctest main of every test executable: doctest's own, plus the skip report of tests/skip.hpp (exit
+// kSkipReturnCode when every test case that ran skipped, so that ctest shows it as skipped).
+#define DOCTEST_CONFIG_IMPLEMENT
 #include <doctest/doctest.h>
+
+#include <set>
+#include <string>
+
+#include "tests/skip.hpp"
+
+namespace {
+
+std::set<std::string> g_skipped;  ///< names of the test cases that called skip()
+unsigned g_run = 0;               ///< test cases that passed the filters (from the listener)
+std::string g_current;            ///< the running test case
+
+/// Follows the running test case and counts the test cases run; everything else is left to the console reporter.
+struct RunCounter : doctest::IReporter {
+  explicit RunCounter(const doctest::ContextOptions&) {}
+  void report_query(const doctest::QueryData&) override {}
+  void test_run_start() override {}
+  void test_run_end(const doctest::TestRunStats& s) override { g_run = s.numTestCasesPassingFilters; }
+  void test_case_start(const doctest::TestCaseData& tc) override { g_current = tc.m_name; }
+  void test_case_reenter(const doctest::TestCaseData&) override {}
+  void test_case_end(const doctest::CurrentTestCaseStats&) override {}
+  void test_case_exception(const doctest::TestCaseException&) override {}
+  void subcase_start(const doctest::SubcaseSignature&) override {}
+  void subcase_end() override {}
+  void log_assert(const doctest::AssertData&) override {}
+  void log_message(const doctest::MessageData&) override {}
+  void test_case_skipped(const doctest::TestCaseData&) override {}
+};
+REGISTER_LISTENER("aerobif-run-counter", 1, RunCounter);
+
+}  // namespace
+
+namespace aerobif_test {
+
+void skip(const std::string& reason) {
+  MESSAGE("skipped: " << reason);
+  g_skipped.insert(g_current);
+}
+
+}  // namespace aerobif_test
+
+int main(int argc, char** argv) {
+  doctest::Context context(argc, argv);
+  const int rc = context.run();
+  if (context.shouldExit()) return rc;  // --list-test-cases, --help, ...
+  if (rc == 0 && g_run > 0 && g_skipped.size() == g_run) return aerobif_test::kSkipReturnCode;
+  return rc;
+}

@@ -23,6 +23,7 @@
 
 #include "cfd/parallel/ranks.hpp"
 #include "cfd/solver/checkpoint.hpp"
+#include "tests/skip.hpp"
 
 namespace fs = std::filesystem;
 
@@ -135,10 +136,7 @@ std::pair<Run, Run> one_and_two_ranks(const std::string& name, const std::string
 
 TEST_CASE("cfd-mpi: explicit iterations on 1 2 and 3 ranks agree to round-off and restart across rank counts" *
           doctest::test_suite("cfd-mpi")) {
-  if (!cfd::parallel::built_with_mpi()) {
-    MESSAGE("built without MPI: skipped");
-    return;
-  }
+  if (!cfd::parallel::built_with_mpi()) return aerobif_test::skip("built without MPI");  // ctest: Skipped
   const fs::path f = write_case("aerobif-test-mpi-slab.toml", kSlab);
   const fs::path base = fs::temp_directory_path() / "aerobif-test-mpi";
   fs::remove_all(base);
@@ -178,10 +176,7 @@ TEST_CASE("cfd-mpi: explicit iterations on 1 2 and 3 ranks agree to round-off an
 }
 
 TEST_CASE("cfd-mpi: a wing with its tip on 2 and 3 ranks matches one rank" * doctest::test_suite("cfd-mpi")) {
-  if (!cfd::parallel::built_with_mpi()) {
-    MESSAGE("built without MPI: skipped");
-    return;
-  }
+  if (!cfd::parallel::built_with_mpi()) return aerobif_test::skip("built without MPI");  // ctest: Skipped
   const fs::path f = write_case("aerobif-test-mpi-wing.toml", kWing);
   const fs::path base = fs::temp_directory_path() / "aerobif-test-mpi-wing";
   fs::remove_all(base);
@@ -201,10 +196,7 @@ TEST_CASE("cfd-mpi: a wing with its tip on 2 and 3 ranks matches one rank" * doc
 }
 
 TEST_CASE("cfd-mpi: lu-sgs on 2 ranks reaches the one-rank forces to the convergence level" * doctest::test_suite("cfd-mpi")) {
-  if (!cfd::parallel::built_with_mpi()) {
-    MESSAGE("built without MPI: skipped");
-    return;
-  }
+  if (!cfd::parallel::built_with_mpi()) return aerobif_test::skip("built without MPI");  // ctest: Skipped
   const std::string args =
       "--set cfd.solver.scheme=\\\"lusgs\\\" --set cfd.solver.cfl=20 --set cfd.solver.lusgs_omega=1.1 "
       "--set cfd.flow.mach=0.5 --set cfd.solver.order=1 --set cfd.solver.residual_drop=1e-7 "
@@ -222,10 +214,7 @@ TEST_CASE("cfd-mpi: lu-sgs on 2 ranks reaches the one-rank forces to the converg
 }
 
 TEST_CASE("cfd-mpi: the newton finish on 2 ranks converges to the one-rank solution" * doctest::test_suite("cfd-mpi")) {
-  if (!cfd::parallel::built_with_mpi()) {
-    MESSAGE("built without MPI: skipped");
-    return;
-  }
+  if (!cfd::parallel::built_with_mpi()) return aerobif_test::skip("built without MPI");  // ctest: Skipped
   // First order: no limiter, so one discrete solution whatever the path. Each rank's ILU(0) covers
   // its own layers (block Jacobi at the cut), so the Newton steps differ, but both runs go to a drop
   // of 1e-11 and must then agree far below the LU-SGS test above: to 1e-8 in CL and CD.
@@ -244,19 +233,19 @@ TEST_CASE("cfd-mpi: the newton finish on 2 ranks converges to the one-rank solut
 }
 
 TEST_CASE("cfd-mpi: more ranks than the layers allow is bad input" * doctest::test_suite("cfd-mpi")) {
-  if (!cfd::parallel::built_with_mpi()) {
-    MESSAGE("built without MPI: skipped");
-    return;
-  }
+  if (!cfd::parallel::built_with_mpi()) return aerobif_test::skip("built without MPI");  // ctest: Skipped
   const fs::path f = write_case("aerobif-test-mpi-few.toml", kSlab);
   const fs::path dir = fs::temp_directory_path() / "aerobif-test-mpi-few";
   fs::remove_all(dir);
   const Run r = run_on(4, f, dir);
+  CAPTURE(r.err);
   CHECK(r.code == 2);
-  CHECK(r.err.find("cfd.mesh") != std::string::npos);
-  CHECK(r.err.find("at least 2") != std::string::npos);
-  // One line, from rank 0 only (mpiexec may add its own note about the non-zero exit after it).
-  const std::string first = r.err.substr(0, r.err.find('\n'));
-  CHECK(first.find("at least 2") != std::string::npos);
-  CHECK(r.err.find("at least 2", first.size()) == std::string::npos);
+  // Our one line, from rank 0 only, wherever it is: Open MPI may print its own lines before it (an
+  // hwloc warning where /sys is not mounted, as in many containers) and a note on the exit after it.
+  const std::size_t at = r.err.find("at least 2");
+  REQUIRE(at != std::string::npos);
+  const std::size_t begin = r.err.rfind('\n', at) == std::string::npos ? 0 : r.err.rfind('\n', at) + 1;
+  const std::string ours = r.err.substr(begin, r.err.find('\n', at) - begin);
+  CHECK(ours.find("cfd.mesh") != std::string::npos);
+  CHECK(r.err.find("at least 2", at + 1) == std::string::npos);  // not once per rank
 }

@@ -19,6 +19,8 @@
 #include <string>
 #include <sys/wait.h>
 
+#include "tests/approx_rel.hpp"
+
 namespace fs = std::filesystem;
 using nlohmann::json;
 
@@ -119,7 +121,9 @@ TEST_CASE("cfd-validation: AR 6 wing at M 0.3 on a coarse mesh has CL within 5 p
   MESSAGE(fmt::format("{} iterations, drop {:.2e}: CL = {:.5f}, Helmbold {:.5f} ({:+.2f} %)", r.forces["iterations"].get<int>(),
                       r.forces["residual_drop"].get<double>(), cl, helmbold, 100 * (cl / helmbold - 1)));
   CHECK(r.code == 0);
-  CHECK(cl == doctest::Approx(helmbold).epsilon(0.05));
+  // 5 %: Helmbold's lifting-surface formula is itself a few percent from the exact inviscid wing, and this
+  // coarse mesh adds its discretisation error (measured +0.6 %). Relative: Approx(...).epsilon(0.05) allowed ±36 %.
+  CHECK_REL(cl, helmbold, 0.05);
   check_span_loading(r.forces, 3.0, 1.0);
 }
 
@@ -135,7 +139,9 @@ TEST_CASE("cfd-validation-long: AR 6 wing at M 0.3 has CL within 3 percent of He
                       r.forces["residual_drop"].get<double>(), cl, helmbold, 100 * (cl / helmbold - 1), r.forces["CD"].get<double>()));
   CHECK(r.code == 0);
   CHECK(r.forces["residual_drop"].get<double>() <= 1e-8);  // the case's Newton finish (LU-SGS alone stalls at 1.4e-6)
-  CHECK(cl == doctest::Approx(helmbold).epsilon(0.03));
+  // 3 %: Helmbold's accuracy at AR 6 plus the mesh's (measured +1.7 % and -0.8 % on the finer meshes).
+  // Relative: Approx(...).epsilon(0.03) allowed ±21 %.
+  CHECK_REL(cl, helmbold, 0.03);
   check_span_loading(r.forces, 3.0, 1.0);
 }
 
@@ -175,6 +181,6 @@ TEST_CASE("cfd-validation-long: Goland wing at M 0.7 converges with CL within 5 
   CHECK(r.forces["converged"] == true);
   CHECK(r.forces["residual_drop"].get<double>() <= 1e-8);  // the case's Newton finish
   CHECK(cl > 0);
-  CHECK(cl == doctest::Approx(helmbold).epsilon(0.05));
+  CHECK_REL(cl, helmbold, 0.05);  // relative: Approx(...).epsilon(0.05) allowed ±54 %
   check_span_loading(r.forces, 6.096, 1.8288);
 }

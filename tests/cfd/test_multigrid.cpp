@@ -21,6 +21,7 @@
 #include "cfd/solver/agglomeration.hpp"
 #include "cfd/solver/forces.hpp"
 #include "cfd/solver/steady.hpp"
+#include "tests/approx_rel.hpp"
 
 using namespace cfd;
 using solver::Conserved;
@@ -265,7 +266,7 @@ TEST_CASE("cfd-multigrid: bad multigrid keys in a case file are one-line errors"
 
 // ---- CI-size measurements (skipped in the default suite; the numbers are in cfd/README.md) ----
 
-TEST_CASE("cfd-multigrid-long: cycles and work units and seconds to 1e-8 on the CI slab for 1 to 3 levels V and W" *
+TEST_CASE("cfd-multigrid-long: multigrid of 1 to 3 levels V and W reaches 1e-8 on the CI slab with the single-grid CL and 3-level W in 1.6x fewer work units" *
           doctest::test_suite("cfd-multigrid-long") * doctest::skip()) {
   const char* env = std::getenv("AEROBIF_MG_MACH");
   const double mach = env ? std::atof(env) : 0.5;
@@ -276,15 +277,29 @@ TEST_CASE("cfd-multigrid-long: cycles and work units and seconds to 1e-8 on the 
     int levels;
     solver::MultigridCycle cycle;
   };
-  double t1 = 0, wu1 = 0;
+  double t1 = 0, wu1 = 0, cl1 = 0;
   for (const Config& c : {Config{1, solver::MultigridCycle::v}, Config{2, solver::MultigridCycle::v},
                           Config{2, solver::MultigridCycle::w}, Config{3, solver::MultigridCycle::v},
                           Config{3, solver::MultigridCycle::w}}) {
     const Run r = solve(m, inf, mg_settings(c.levels, c.cycle, c.levels == 1 ? max_single : 4000, 1e-8));
-    if (c.levels == 1) t1 = r.seconds, wu1 = r.work_units;
+    if (c.levels == 1) t1 = r.seconds, wu1 = r.work_units, cl1 = r.forces.CL;
     MESSAGE(fmt::format("M {} {} level(s) {}: {} cycles, {:.0f} WU, {:.1f} s, drop {:.2e}, CL {:.5f} CD {:.5f}; "
                         "speed-up {:.2f} (time) {:.2f} (WU)",
                         mach, c.levels, c.cycle == solver::MultigridCycle::v ? "V" : "W", r.cycles, r.work_units,
                         r.seconds, r.drop, r.forces.CL, r.forces.CD, t1 / r.seconds, wu1 / r.work_units));
+    if (env) continue;  // another Mach number (M 0.8 stalls above 1e-8): the table only
+    // The claims of cfd/README.md "Multigrid" at M 0.5 (measured: 3 983 iterations single grid; 2 levels
+    // 947 cycles, 1.15x in WU; 3 V 1.43x; 3 W 533 cycles, 1.70x; CL 0.17338 single, 0.17326-0.17327 multigrid).
+    CAPTURE(c.levels);
+    CAPTURE(c.cycle == solver::MultigridCycle::v ? "V" : "W");
+    CHECK(r.drop <= 1e-8);  // every configuration reaches 1e-8
+    CHECK(r.levels == c.levels);
+    // The same discrete solution up to where the frozen limiter stops each (1e-4 apart in CL: 7e-4 relative).
+    CHECK_REL(r.forces.CL, cl1, 1e-3);
+    CHECK_REL(r.forces.CL, 0.1733, 1e-3);  // 0.17326-0.17338 measured, the same mesh's single grid
+    if (c.levels > 1) CHECK(r.work_units < wu1);  // multigrid gets to 1e-8 in fewer work units
+    // 3-level W: 1.70x in work units (the paper's 3 levels: 1.9x in residual); WU are counted, not timed,
+    // so they do not scatter with the machine's load: 1.6 leaves room for a few percent of change in the cycles.
+    if (c.levels == 3 && c.cycle == solver::MultigridCycle::w) CHECK(wu1 / r.work_units >= 1.6);
   }
 }

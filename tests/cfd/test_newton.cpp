@@ -18,6 +18,7 @@
 #include "cfd/solver/forces.hpp"
 #include "cfd/solver/steady.hpp"
 #include "slab_and_wing_meshes.hpp"
+#include "tests/approx_rel.hpp"
 
 using namespace cfd;
 using solver::Conserved;
@@ -174,8 +175,12 @@ TEST_CASE("cfd-newton: the newton finish takes the transonic slab to 1e-10 where
   p.initialise_free_stream();
   while (p.iteration() < 2500) p.iterate();
   const solver::Forces fp = solver::compute_forces(level, p.state(), inf, cfd_test::slab_ref);
-  MESSAGE(fmt::format("LU-SGS alone: drop {:.2e} after 2500 iterations, CL {:.5f} CD {:.5f}", p.last_drop(), fp.CL, fp.CD));
+  MESSAGE(fmt::format("LU-SGS alone: drop {:.2e} after 2500 iterations, CL {:.6f} CD {:.6f} (Newton: CL {:.6f} CD {:.6f})",
+                      p.last_drop(), fp.CL, fp.CD, f.CL, f.CD));
   CHECK(p.last_drop() > 1e-8);
-  CHECK(f.CL == doctest::Approx(fp.CL).epsilon(5e-3));
-  CHECK(f.CD == doctest::Approx(fp.CD).epsilon(5e-2));
+  // The same forces as far as LU-SGS converges: it stalls near a drop of 2.5e-6, where its CL and CD
+  // still differ from Newton's 1e-10 solution by 5.7e-4 and 1.2e-3 relative (measured: CL 0.33595 /
+  // 0.33614, CD 0.02413 / 0.02410). Relative: Approx(fp.CD).epsilon(5e-2) allowed CD ±250 %.
+  CHECK_REL(f.CL, fp.CL, 2e-3);
+  CHECK_REL(f.CD, fp.CD, 5e-3);
 }

@@ -8,6 +8,7 @@
 
 #include "cfd/mesh/o_grid.hpp"
 #include "cfd/mesh/section.hpp"
+#include "tests/approx_rel.hpp"
 
 using namespace cfd::mesh;
 
@@ -43,11 +44,15 @@ TEST_CASE("naca 0012 closes at the trailing edge with 12 percent thickness at 30
   CHECK(s.points[0].y() == 0.0);   // closed trailing edge: one point, no base
   CHECK(s.points[100].x() == 0.0);  // leading edge at n/2
   const auto [t, x] = max_thickness(s);
-  CHECK(t == doctest::Approx(0.12).epsilon(1e-3 / 0.12));
+  MESSAGE(fmt::format("NACA 0012 (200 points): t {:.8f} at x {:.5f}, area {:.8f}", t, x, signed_area(s)));
+  CHECK_REL(t, 0.12, 5e-4);  // measured +1.1e-4: the largest of the discrete stations near x = 0.30
   CHECK(std::abs(x - 0.30) < 0.02);
   CHECK(signed_area(s) > 0);  // counter-clockwise
-  // Area of NACA 00xx is 0.685 t c^2.
-  CHECK(signed_area(s) == doctest::Approx(0.685 * 0.12).epsilon(5e-3));
+  // Area of NACA 00xx: 2 ∫ yt dx = 10 t (0.2969·2/3 − 0.1260/2 − 0.3516/3 + 0.2843/4 − a4/5) c², that is
+  // 0.68508 t with the open trailing edge (a4 = 0.1015) and 0.68088 t with the closed one used here
+  // (a4 = 0.1036). The polygon through 200 points is inscribed: measured −1.6e-4 relative. (The 0.685 t
+  // checked before is the open edge's, 0.6 % off: Approx's absolute tolerance let it pass.)
+  CHECK_REL(signed_area(s), 10 * 0.12 * (0.2969 * 2 / 3 - 0.1260 / 2 - 0.3516 / 3 + 0.2843 / 4 - 0.1036 / 5), 5e-4);
   for (int i = 1; i < 100; ++i) CHECK(s.points[200 - i].y() == -s.points[i].y());
 }
 
@@ -55,10 +60,20 @@ TEST_CASE("naca 2412 is cambered and not symmetric") {
   const Section s = naca4("2412", 128);
   CHECK_FALSE(s.symmetric);
   CHECK(signed_area(s) > 0);
-  double zc = 0;  // mean line height at about 40 percent chord
-  for (int i = 1; i < 64; ++i)
-    if (std::abs(s.points[i].x() - 0.4) < 0.03) zc = 0.5 * (s.points[i].y() + s.points[128 - i].y());
-  CHECK(zc == doctest::Approx(0.02).epsilon(0.1));
+  // Mean line of NACA 2412 (m = 0.02, p = 0.4): yc = m/p^2 (2 p x - x^2) ahead of p, the maximum yc = m
+  // at x = p. An upper and a lower point of one station sit at x -+ yt sin(theta): their mean is the
+  // station's x and the mean of their heights its yc, up to the rounding of the section's formulas.
+  const auto yc = [](double x) { return x <= 0.4 ? 0.02 / 0.16 * (0.8 * x - x * x) : 0.02 / 0.36 * (0.2 + 0.8 * x - x * x); };
+  int near_p = 0;
+  for (int i = 1; i < 64; ++i) {
+    const double x = 0.5 * (s.points[i].x() + s.points[128 - i].x()), zc = 0.5 * (s.points[i].y() + s.points[128 - i].y());
+    if (std::abs(x - 0.4) > 0.05) continue;
+    ++near_p;
+    CAPTURE(x);
+    CHECK_REL(zc, yc(x), 1e-12);
+    CHECK_REL(zc, 0.02, 0.02);  // within 0.05 c of p the camber is within 1.6 % of its maximum m
+  }
+  CHECK(near_p >= 3);
   CHECK_THROWS_AS(naca4("12", 128), MeshError);
   CHECK_THROWS_AS(naca4("0012", 15), MeshError);
 }
@@ -67,14 +82,15 @@ TEST_CASE("parabolic arc is 4 percent thick at mid-chord with parabolic thicknes
   const Section s = parabolic_arc(0.04, 160);
   CHECK(s.symmetric);
   const auto [t, x] = max_thickness(s);
-  CHECK(t == doctest::Approx(0.04).epsilon(1e-3));
+  MESSAGE(fmt::format("parabolic arc (160 points): t {:.8f} at x {:.5f}, area {:.8f}", t, x, signed_area(s)));
+  CHECK_REL(t, 0.04, 1e-12);  // a station at mid-chord: exact
   CHECK(x == doctest::Approx(0.5).epsilon(0.02));
   for (int i = 1; i < 80; ++i) {
     const double xi = s.points[i].x();
     CHECK(s.thickness_at(i) == doctest::Approx(4 * 0.04 * xi * (1 - xi)).epsilon(1e-12));
   }
-  // Area of a biconvex section: 2/3 of t c.
-  CHECK(signed_area(s) == doctest::Approx(2.0 / 3.0 * 0.04).epsilon(2e-3));
+  // Area of a biconvex section: 2/3 of t c; the inscribed polygon of 160 points: measured −2.6e-4.
+  CHECK_REL(signed_area(s), 2.0 / 3.0 * 0.04, 1e-3);
 }
 
 TEST_CASE("selig coordinate file of naca 0012 reproduces the analytic section") {
@@ -100,7 +116,10 @@ TEST_CASE("selig coordinate file of naca 0012 reproduces the analytic section") 
     worst = std::max(worst, std::abs(std::abs(s.points[i].y()) - yt));
   }
   CHECK(worst < 1.5e-3);
-  CHECK(max_thickness(s).first == doctest::Approx(0.12).epsilon(1e-2));
+  MESSAGE(fmt::format("selig NACA 0012: t {:.8f}, worst {:.3e}", max_thickness(s).first, worst));
+  // The shear that closes the file's 0.00252 base takes 0.3 x 0.00252 off the thickness at 30 % chord:
+  // measured 0.119282 against 0.119244 (3e-4, the resampling).
+  CHECK_REL(max_thickness(s).first, 0.12 - 0.3 * 0.00252, 1e-3);
   std::filesystem::remove(file);
   CHECK_THROWS_WITH_AS(selig_file("/nonexistent/foil.dat", 160), doctest::Contains("cannot open"), MeshError);
 }
@@ -117,8 +136,10 @@ TEST_CASE("selig file of a cambered section keeps its camber and area") {
   const Section s = selig_file(file, 160);
   std::filesystem::remove(file);
   CHECK_FALSE(s.symmetric);
-  CHECK(signed_area(s) == doctest::Approx(signed_area(ref)).epsilon(2e-3));
-  CHECK(max_thickness(s).first == doctest::Approx(max_thickness(ref).first).epsilon(2e-3));
+  MESSAGE(fmt::format("selig NACA 2412: area {:.8f} vs {:.8f}, t {:.8f} vs {:.8f}", signed_area(s), signed_area(ref),
+                      max_thickness(s).first, max_thickness(ref).first));
+  CHECK_REL(signed_area(s), signed_area(ref), 2e-3);
+  CHECK_REL(max_thickness(s).first, max_thickness(ref).first, 2e-3);
 }
 
 TEST_CASE("o-grid cells have positive area and the wall cells are normal to the surface") {

@@ -4,8 +4,8 @@
 // problems with closed-form Hopf points.
 // Tolerances: located points to 1e-8 in p (the location tolerance is 1e-11 in arclength, and
 // mission.md asks 1e-6); omega to 1e-6 relative (it is read off the spectrum at the located point,
-// whose eigenvalues move by O(1e-11) there); `.scale(0)` makes doctest's Approx purely relative
-// (by default its tolerance is epsilon·(1 + |x|), absolute for the small frequencies here).
+// whose eigenvalues move by O(1e-11) there), checked by CHECK_REL (tests/approx_rel.hpp): doctest's
+// Approx tolerance is epsilon·(1 + |x|), absolute for the small frequencies here.
 #include <doctest/doctest.h>
 
 #include <Eigen/Geometry>
@@ -14,6 +14,8 @@
 #include <functional>
 
 #include <cont/equilibrium_run.hpp>
+
+#include "tests/approx_rel.hpp"
 
 using namespace cont;
 
@@ -180,7 +182,7 @@ TEST_CASE("hopf with omega far below the step is found as subcritical at its clo
   const auto hb = all_of(r, PointType::HB);
   REQUIRE(hb.size() == 1);
   CHECK(std::abs(hb[0]->point.p - m.mu0) < 1e-8);
-  CHECK(hb[0]->omega == doctest::Approx(m.omega).epsilon(1e-6).scale(0));
+  CHECK_REL(hb[0]->omega, m.omega, 1e-6);
   CHECK(hb[0]->located == Located::converged);
   CHECK(hb[0]->first_lyapunov > 0.0);
   CHECK(hb[0]->criticality == "subcritical");
@@ -197,7 +199,7 @@ TEST_CASE("hopf point a fraction of a step before a fold is found with the fold"
   REQUIRE(lp.size() == 1);
   CHECK(std::abs(hb[0]->point.p - muH) < 1e-8);
   CHECK(std::abs(hb[0]->point.u[0] - m.xH) < 1e-7);
-  CHECK(hb[0]->omega == doctest::Approx(std::sqrt(3 * m.xH * m.xH - 1)).epsilon(1e-6).scale(0));
+  CHECK_REL(hb[0]->omega, std::sqrt(3 * m.xH * m.xH - 1), 1e-6);
   CHECK(std::abs(lp[0]->point.p - muF) < 1e-8);
   CHECK(hb[0]->row < lp[0]->row);  // the Hopf point comes first along the branch
 }
@@ -213,7 +215,7 @@ TEST_CASE("hopf point hidden by a fast stable mode in a stiff spectrum is found"
   const auto hb = all_of(r, PointType::HB);
   REQUIRE(hb.size() == 1);
   CHECK(std::abs(hb[0]->point.p - 0.4) < 1e-8);
-  CHECK(hb[0]->omega == doctest::Approx(0.02).epsilon(1e-6).scale(0));
+  CHECK_REL(hb[0]->omega, 0.02, 1e-6);
   CHECK(hb[0]->criticality == "supercritical");
 }
 
@@ -229,7 +231,7 @@ TEST_CASE("two hopf points closer than one step are both found") {
   REQUIRE(hb.size() == 2);
   CHECK(std::abs(hb[0]->point.p - 0.985) < 1e-8);
   CHECK(std::abs(hb[1]->point.p - 1.015) < 1e-8);
-  CHECK(hb[0]->omega == doctest::Approx(1.0).epsilon(1e-6).scale(0));
+  CHECK_REL(hb[0]->omega, 1.0, 1e-6);
   const auto& pts = r.branches[0].points;
   CHECK(pts[hb[0]->row + 1].n_unstable == 2);
   CHECK(pts[hb[1]->row + 1].n_unstable == 0);
@@ -242,9 +244,9 @@ TEST_CASE("two pairs crossing in opposite directions within one step are both fo
   const auto hb = all_of(r, PointType::HB);
   REQUIRE(hb.size() == 2);
   CHECK(std::abs(hb[0]->point.p - m.cA) < 1e-8);
-  CHECK(hb[0]->omega == doctest::Approx(m.omegaA).epsilon(1e-6).scale(0));
+  CHECK_REL(hb[0]->omega, m.omegaA, 1e-6);
   CHECK(std::abs(hb[1]->point.p - m.cB) < 1e-8);
-  CHECK(hb[1]->omega == doctest::Approx(m.omegaB).epsilon(1e-6).scale(0));
+  CHECK_REL(hb[1]->omega, m.omegaB, 1e-6);
   // The count of unstable eigenvalues is 2 on both sides of the pair of events.
   const auto& pts = r.branches[0].points;
   CHECK(pts.front().n_unstable == 2);
@@ -333,7 +335,7 @@ TEST_CASE("l1 next to a bogdanov takens point is given while accurate and withhe
     const auto hb = all_of(r, PointType::HB);
     REQUIRE(hb.size() == 1);
     CHECK(std::abs(hb[0]->point.p) < 1e-8);
-    CHECK(hb[0]->omega == doctest::Approx(1e-2).epsilon(1e-6).scale(0));
+    CHECK_REL(hb[0]->omega, 1e-2, 1e-6);
     CHECK(hb[0]->criticality == "subcritical");
   }
   SUBCASE("omega 1e-6: the pair is too near defective for the sign of l1") {
@@ -360,5 +362,5 @@ TEST_CASE("hopf point with omega 1e-13 of the matrix norm is found next to a mod
   CHECK(std::abs(hb[0]->point.p - 0.3) < 1e-8);
   // ω is read off a spectrum of norm ‖A‖ ≈ 1e8: its round-off ε‖A‖ ≈ 2e-8 is 2e-3 of ω, so the
   // claim is ω to 1e-2 relative (measured: 4e-4).
-  CHECK(hb[0]->omega == doctest::Approx(1e-5).epsilon(1e-2).scale(0));
+  CHECK_REL(hb[0]->omega, 1e-5, 1e-2);
 }

@@ -9,6 +9,7 @@
 #include "models/hgw/basis.hpp"
 #include "models/hgw/beam_modes.hpp"
 #include "models/hgw/quadrature.hpp"
+#include "tests/approx_rel.hpp"
 
 using namespace models::hgw;
 
@@ -101,8 +102,10 @@ TEST_CASE("torsion modes: sin((2i-1) pi xi / 2) - zero at the root - free (zero 
 TEST_CASE("isa_density: sea level 1.225 - 2 km 1.00649 - troposphere only") {
   // Reference values: ICAO standard atmosphere tables (ρ(2000 m) = 1.0066 kg/m³ to 4 digits).
   CHECK(isa_density(0.0) == doctest::Approx(1.225).epsilon(1e-15));
-  CHECK(isa_density(2000.0) == doctest::Approx(1.00649).epsilon(1e-5));
-  CHECK(isa_density(11000.0) == doctest::Approx(0.36392).epsilon(1e-4));
+  // To half a unit of the 5th decimal (the closed form rho0 (T/T0)^(g0/(R L) - 1) gives 1.0064900826 and
+  // 0.3639176427); Approx(0.36392).epsilon(1e-4) was absolute, 3.7e-4 relative.
+  CHECK_REL(isa_density(2000.0), 1.00649, aerobif_test::half_unit(1.00649, 5));
+  CHECK_REL(isa_density(11000.0), 0.36392, aerobif_test::half_unit(0.36392, 5));
   CHECK_THROWS_AS(isa_density(12000.0), std::domain_error);
 }
 

@@ -9,6 +9,7 @@
 
 #include "models/hgw/atmosphere.hpp"
 #include "models/hgw/beam_modes.hpp"
+#include "tests/approx_rel.hpp"
 #include "tests/hgw/hgw_test_support.hpp"
 
 using models::hgw::HgwModel;
@@ -83,7 +84,7 @@ TEST_CASE("presets: hgw L = 100 ft - hgw20 L = 20 ft - goland (Goland 1945)") {
   const Eigen::VectorXd g = HgwModel(Options{.preset = "goland"}).default_params();
   CHECK(g[7] == 35.71);
   CHECK(g[10] == 8.64);
-  CHECK(g[14] - g[13] == doctest::Approx(0.18288));  // e = 0.1 c
+  CHECK_REL(g[14] - g[13], 0.18288, 1e-12);  // e = 0.1 c, to round-off
   for (const char* pre : {"hgw", "hgw20", "goland"}) {
     HgwModel m(Options{.preset = pre});
     CHECK(m.check_params(m.default_params()) == "");
@@ -217,7 +218,10 @@ TEST_CASE("rest is an equilibrium at alpha0 = 0 without drag - drag bends the wi
   m.monitors(x, p, mon);
   // Uniform drag ρV²bC_D0 on a cantilever: w_tip ≈ qL⁴/(8D_η) (here 1.19e-5 m); Ritz is within 1 %.
   const double q = 1.225 * 225 * 0.9144 * 0.01, L = 30.48, Deta = 144 * 9.772e6;
-  CHECK(mon[2] == doctest::Approx(q * std::pow(L, 4) / (8 * Deta)).epsilon(1e-2));
+  const double w_beam = q * std::pow(L, 4) / (8 * Deta);
+  MESSAGE("w_tip ", mon[2], " m, beam theory ", w_beam, " m, relative difference ", mon[2] / w_beam - 1);
+  CHECK(mon[2] > 0);  // aft, with the drag
+  CHECK_REL(mon[2], w_beam, 1e-2);
   CHECK(std::abs(mon[0]) < 1e-12);  // no lift at α0 = 0: no out-of-plane bending
 }
 

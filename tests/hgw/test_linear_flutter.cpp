@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "models/hgw/linear_flutter.hpp"
+#include "tests/approx_rel.hpp"
 #include "tests/hgw/hgw_test_support.hpp"
 
 using models::hgw::HgwModel;
@@ -34,9 +35,13 @@ TEST_SUITE("hgw-linear-flutter") {
 TEST_CASE("Theodorsen function limits: C(0+) = 1 and C(inf) = 1/2") {
   CHECK(std::abs(lf::theodorsen(1e-6) - 1.0) < 1e-4);
   CHECK(std::abs(lf::theodorsen(200.0) - 0.5) < 1e-3);
-  // Tabulated (Bisplinghoff, Ashley & Halfman): C(0.5) = 0.5979 − 0.1507 i.
-  CHECK(lf::theodorsen(0.5).real() == doctest::Approx(0.5979).epsilon(2e-4));
-  CHECK(lf::theodorsen(0.5).imag() == doctest::Approx(-0.1507).epsilon(1e-3));
+  // Tabulated (Bisplinghoff, Ashley & Halfman): C(0.5) = 0.5979 − 0.1507 i, to half a unit of the 4th
+  // decimal; scipy's Hankel functions give 0.59793606425 − 0.15070950316 i, matched to 1e-9 relative
+  // (std::cyl_bessel_j/neumann). Approx(-0.1507).epsilon(1e-3) was absolute: ±0.8 %.
+  CHECK_REL(lf::theodorsen(0.5).real(), 0.5979, aerobif_test::half_unit(0.5979, 4));
+  CHECK_REL(lf::theodorsen(0.5).imag(), -0.1507, aerobif_test::half_unit(0.1507, 4));
+  CHECK_REL(lf::theodorsen(0.5).real(), 0.5979360642501321, 1e-9);
+  CHECK_REL(lf::theodorsen(0.5).imag(), -0.15070950316263532, 1e-9);
 }
 
 TEST_CASE("mode matching: greedy assignment on sorted distances keeps crossing modes apart") {

@@ -14,6 +14,7 @@
 #include <cont/integrate/integrate.hpp>
 
 #include "systems.hpp"
+#include "tests/approx_rel.hpp"
 
 using namespace testsystems;
 using cont::IntegrateStatus;
@@ -126,10 +127,13 @@ TEST_CASE("stiff Robertson kinetics: BDF with the exact Jacobian" * doctest::tes
                                  {.t_end = 40.0, .dt_output = 0.4, .rtol = 1e-10, .atol = 1e-16});
   REQUIRE(r.ok());
   CHECK(r.jacobian == cont::Derivative::exact);
-  // Reference at t = 40 (SUNDIALS cvRoberts_dns.out, 7 digits; Hairer & Wanner II, §IV.10).
-  CHECK(r.u_final[0] == doctest::Approx(7.158271e-01).epsilon(1e-6));
-  CHECK(r.u_final[1] == doctest::Approx(9.185535e-06).epsilon(1e-6));
-  CHECK(r.u_final[2] == doctest::Approx(2.841638e-01).epsilon(1e-6));
+  // Reference at t = 40 (Hairer & Wanner II, §IV.10; 7 digits; scipy Radau/BDF/LSODA at rtol 1e-13
+  // give 7.1582706872e-01, 9.1855347646e-06, 2.8416374575e-01). Rounding to 7 digits is 1.8e-7
+  // relative at most (u3); the 1e-6 relative checked is the claim, CVODE at rtol 1e-10 meets it by far.
+  MESSAGE(fmt::format("Robertson u(40) = {:.10e} {:.10e} {:.10e}", r.u_final[0], r.u_final[1], r.u_final[2]));
+  CHECK_REL(r.u_final[0], 7.158271e-01, 1e-6);
+  CHECK_REL(r.u_final[1], 9.185535e-06, 1e-6);  // was absolute: accepted 11 %
+  CHECK_REL(r.u_final[2], 2.841638e-01, 1e-6);
   CHECK(r.u_final.sum() == doctest::Approx(1.0).epsilon(1e-10));  // mass conservation
   MESSAGE("Robertson to t = 40: ", r.stats.steps, " steps, ", r.stats.jacobian_evals, " Jacobians");
   CHECK(r.stats.steps < 2000);

@@ -1,15 +1,19 @@
 // The HGW limit-cycle branches against targets.md (Spec column; 2+2+2 modes as there).
-// Periodic points are located to the mission tolerance 1e-5 relative; the Spec gives speeds in
-// ft/s to 4 significant digits, so they are checked to 5e-4·(the unit of the last digit).
+// Periodic points are located to the mission tolerance 1e-5 relative; every Spec value is checked to
+// half a unit of its last digit (aerobif_test::half_unit), the rounding of the reference: speeds in
+// ft/s to 4 digits (7e-5 relative), the period 1.471 s (3.4e-4), amplitudes to 3 digits (1.1e-3 to
+// 4.5e-3). Approx(...).epsilon(e) of the amplitudes was absolute (q_v1 to ±5.6 %, v_mid ±5 %).
 #include <doctest/doctest.h>
 
 #include <cont/equilibrium_run.hpp>
 #include <cont/po/periodic_continuer.hpp>
 
 #include "models/hgw/hgw_model.hpp"
+#include "tests/approx_rel.hpp"
 
 using namespace cont;
 using namespace cont::po;
+using aerobif_test::half_unit;
 
 namespace {
 constexpr double ft = 0.3048;
@@ -87,7 +91,7 @@ TEST_CASE("row 17: default aero with zeta 0.003 - stable LCO up to a torus point
   const LcoRun r = lco("quasi_steady_theodorsen", 0.003, {70 * ft});
   const PeriodicSpecialPoint* ns = r.first(PointType::NS);
   REQUIRE(ns != nullptr);
-  CHECK(ns->point.orbit.p / ft == doctest::Approx(71.46).epsilon(1e-4));
+  CHECK_REL(ns->point.orbit.p / ft, 71.46, half_unit(71.46, 2));
   CHECK(ns->located == Located::converged);
   // Stable from the Hopf point up to the torus point.
   for (std::size_t i = 1; i < ns->row; ++i) CHECK(r.branch.points[i].stable);
@@ -95,10 +99,12 @@ TEST_CASE("row 17: default aero with zeta 0.003 - stable LCO up to a torus point
   REQUIRE(uz != nullptr);
   const Orbit& o = uz->point.orbit;
   CHECK(uz->point.stable);
-  CHECK(o.T == doctest::Approx(1.471).epsilon(5e-4));
-  CHECK(r.peak_to_peak_state(o, 0) == doctest::Approx(0.0356).epsilon(2e-3));  // q_v1
-  CHECK(r.peak_to_peak_state(o, 4) == doctest::Approx(0.461).epsilon(2e-3));   // q_phi1
-  CHECK(r.peak_to_peak_monitor(o, 0) == doctest::Approx(0.110).epsilon(5e-3)); // v_mid
+  MESSAGE(fmt::format("70 ft/s: T {:.7g} s, peak-to-peak q_v1 {:.6g} q_phi1 {:.6g} v_mid {:.6g} m", o.T,
+                      r.peak_to_peak_state(o, 0), r.peak_to_peak_state(o, 4), r.peak_to_peak_monitor(o, 0)));
+  CHECK_REL(o.T, 1.471, half_unit(1.471, 3));
+  CHECK_REL(r.peak_to_peak_state(o, 0), 0.0356, half_unit(0.0356, 4));  // q_v1
+  CHECK_REL(r.peak_to_peak_state(o, 4), 0.461, half_unit(0.461, 3));    // q_phi1
+  CHECK_REL(r.peak_to_peak_monitor(o, 0), 0.110, half_unit(0.110, 3));  // v_mid
   // The trivial multiplier stays within 1e-6 of 1 along the branch (mission target).
   for (const auto& pt : r.branch.points) CHECK(pt.floquet.trivial_error < 1e-6);
 }
@@ -110,11 +116,13 @@ TEST_CASE("row 12: relative_wind with zeta 0 - torus at 58.07 ft/s and fold of c
   const PeriodicSpecialPoint* lpc = r.first(PointType::LPC);
   REQUIRE(ns != nullptr);
   REQUIRE(lpc != nullptr);
-  CHECK(ns->point.orbit.p / ft == doctest::Approx(58.07).epsilon(1e-4));
-  CHECK(lpc->point.orbit.p / ft == doctest::Approx(66.69).epsilon(1e-4));
+  CHECK_REL(ns->point.orbit.p / ft, 58.07, half_unit(58.07, 2));
+  CHECK_REL(lpc->point.orbit.p / ft, 66.69, half_unit(66.69, 2));
   const PeriodicSpecialPoint* uz = r.first(PointType::UZ);
   REQUIRE(uz != nullptr);
-  CHECK(uz->point.orbit.T == doctest::Approx(1.38147).epsilon(5e-6));
-  CHECK(r.peak_to_peak_state(uz->point.orbit, 4) == doctest::Approx(0.26).epsilon(0.02));
+  MESSAGE(fmt::format("1.02 V_H: T {:.8g} s, peak-to-peak q_phi1 {:.6g} q_v1 {:.4g}", uz->point.orbit.T,
+                      r.peak_to_peak_state(uz->point.orbit, 4), r.peak_to_peak_state(uz->point.orbit, 0)));
+  CHECK_REL(uz->point.orbit.T, 1.38147, half_unit(1.38147, 5));
+  CHECK_REL(r.peak_to_peak_state(uz->point.orbit, 4), 0.26, half_unit(0.26, 2));  // "≈ 0.26" (targets row 12)
   CHECK(r.peak_to_peak_state(uz->point.orbit, 0) < 1e-3);  // nearly pure torsion (q_v1 ≈ 4e-4)
 }

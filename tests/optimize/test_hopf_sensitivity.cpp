@@ -15,6 +15,7 @@
 #include "aerobif/model_registry.hpp"
 #include "aerobif/optimize_problem.hpp"
 #include "optimize_support.hpp"
+#include "tests/approx_rel.hpp"
 
 namespace {
 
@@ -81,7 +82,7 @@ TEST_CASE("hopf_sensitivity of a designed normal form matches the closed form an
   }
 }
 
-TEST_CASE("hopf sensitivities of the HGW 2+2+2 wing agree with central differences to 1e-6" *
+TEST_CASE("hopf sensitivities of the HGW 2+2+2 wing agree with central differences to 1e-6 relative and dl1 to 1e-5" *
           doctest::test_suite("optimize")) {
   // Three design parameters of different kinds: a stiffness, a mass, a geometric offset.
   optest::CaseFile file("hgw-sensitivity", optest::hgw_case(R"([optimize]
@@ -118,9 +119,11 @@ x_cg = { bounds = [0.70, 0.85] }
             << std::abs(d_flutter[k] / fd_flutter - 1) << "), dω/dθ = " << d_omega[k] << " ("
             << std::abs(d_omega[k] / fd_omega - 1) << "), dl1/dθ = " << d_l1[k] << " (" << std::abs(d_l1[k] / fd_l1 - 1)
             << ")");
-    CHECK(d_flutter[k] == doctest::Approx(fd_flutter).epsilon(1e-6));
-    CHECK(d_omega[k] == doctest::Approx(fd_omega).epsilon(1e-6));
+    // Relative: the derivatives with respect to D_xi are ~1e-5 m/s per N m^2, where an absolute
+    // Approx(...).epsilon(1e-6) accepted any value within 8 % (dV), 51 % (domega) or not at all (dl1).
+    CHECK_REL(d_flutter[k], fd_flutter, 1e-6);
+    CHECK_REL(d_omega[k], fd_omega, 1e-6);
     // dl1 is itself a difference (step l1_fd_step = 1e-4 of the width): agreement to O(h^2).
-    CHECK(d_l1[k] == doctest::Approx(fd_l1).epsilon(1e-5));
+    CHECK_REL(d_l1[k], fd_l1, 1e-5);
   }
 }

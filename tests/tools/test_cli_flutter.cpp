@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli_harness.hpp"
+#include "tests/approx_rel.hpp"
 
 using clitest::Scratch;
 
@@ -59,14 +60,25 @@ TEST_CASE("flutter state_space on the HGW 2+2+2 case with zeta = 0.003 gives row
   CHECK(csv.rfind("V,mode1_V,mode1_g,mode1_f_hz,mode1_omega", 0) == 0);
 }
 
-TEST_CASE("flutter --method k on the HGW case runs the Theodorsen k-method") {
+TEST_CASE("flutter --method k on the HGW case with 3+3+3 modes gives the full-Theodorsen 85.44 ft/s omega 3.38") {
+  // targets.md, "Unsteady CFD ...": HGW L = 100 ft, beta_eta = 144, alpha0 = 0, full Theodorsen C(k),
+  // k-method with 3+3 modes: 85.44 ft/s, 3.38 rad/s (the Spec's independent k-method). Measured:
+  // 85.4438 ft/s, 3.38166 rad/s, k 0.118733 (2+2 modes: 85.4588 ft/s). Each to half a unit of its
+  // last digit, the rounding of the reference.
   Scratch s("flutter-k");
   s.write("case.toml", kCase + "[flutter]\npoints = 80\nk_range = [0.05, 2.0]\n");
-  const auto r = s.run("flutter case.toml --out run --no-plot --quiet --method k");
+  const auto r = s.run("flutter case.toml --out run --no-plot --quiet --method k --set model.options.modes_v=3 "
+                       "--set model.options.modes_w=3 --set model.options.modes_phi=3");
   REQUIRE(r.code == 0);
   const auto doc = nlohmann::json::parse(clitest::slurp(s.dir / "run" / "flutter.json"));
   CHECK(doc["method"] == "k");
-  CHECK(doc.contains("k_F"));
+  REQUIRE(doc["found"] == true);
+  const double V = doc["V_F"].get<double>(), omega = doc["omega_F"].get<double>(), k = doc["k_F"].get<double>();
+  MESSAGE("k-method 3+3: V_F " << V / 0.3048 << " ft/s, omega_F " << omega << " rad/s, k_F " << k);
+  CHECK_REL(V / 0.3048, 85.44, aerobif_test::half_unit(85.44, 2));
+  CHECK_REL(doc["V_F_ft_s"].get<double>(), V / 0.3048, 1e-12);
+  CHECK_REL(omega, 3.38, aerobif_test::half_unit(3.38, 2));
+  CHECK_REL(k, omega * 0.9144 / V, 1e-9);  // reduced frequency k = omega b / V, b = 0.9144 m
 }
 
 TEST_CASE("flutter table errors: unknown key and bad types and nonsense ranges exit 2") {

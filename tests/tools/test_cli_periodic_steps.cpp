@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli_harness.hpp"
+#include "tests/approx_rel.hpp"
 
 using clitest::Scratch;
 using nlohmann::json;
@@ -99,10 +100,10 @@ TEST_CASE("a periodic branch reaches a torus point far from its Hopf point at de
     }
     return std::nan("");
   };
-  // Relative claims: `.scale(0)` drops doctest's default absolute part (ds_min is 1e-9 scale).
-  CHECK(value_of("ds") == doctest::Approx(0.01 * scale).epsilon(1e-6).scale(0));
-  CHECK(value_of("ds_max") == doctest::Approx(0.05 * scale).epsilon(1e-6).scale(0));
-  CHECK(value_of("ds_min") == doctest::Approx(1e-9 * scale).epsilon(1e-6).scale(0));
+  // Relative claims (doctest's Approx would be absolute at ds_min's 1e-9 scale).
+  CHECK_REL(value_of("ds"), 0.01 * scale, 1e-6);
+  CHECK_REL(value_of("ds_max"), 0.05 * scale, 1e-6);
+  CHECK_REL(value_of("ds_min"), 1e-9 * scale, 1e-6);
 }
 
 TEST_CASE("a periodic branch stopped by max_points is reported as stopped early") {
@@ -162,7 +163,7 @@ TEST_CASE("the fold of cycles of a subcritical Hopf point is found although the 
       // Mission tolerance |Δp| ≤ 1e-6·max(1, |p|); the fold's radius r = 0.01 to 1e-4 relative
       // (p is flat in the arclength there, r is not).
       CHECK(std::abs(sp["p"].get<double>() + 1.0 / 20000) <= 1e-6);
-      CHECK(sp["max"][0].get<double>() == doctest::Approx(0.01).epsilon(1e-4).scale(0));
+      CHECK_REL(sp["max"][0].get<double>(), 0.01, 1e-4);
       CHECK(sp["located"] == "converged");
     }
   CHECK(lpc == 1);

@@ -9,7 +9,9 @@
 #include <nlohmann/json.hpp>
 
 #include "cli_harness.hpp"
+#include "tests/approx_rel.hpp"
 
+using aerobif_test::half_unit;
 using clitest::Scratch;
 using nlohmann::json;
 
@@ -236,10 +238,11 @@ perturb = 0.01
           doc["integration"]["steps"].get<long>(), " steps), command ", wall, " s");
   // The LCO's period from continuation (1.471 s, 4 digits) and its amplitudes (3 digits): the
   // simulation is converged to ~1e-5 in amplitude after 150 s, so the targets' rounding governs.
-  CHECK(std::abs(period - 1.471) <= 1e-3);
-  CHECK(qv1 == doctest::Approx(0.0356).epsilon(5e-3));
-  CHECK(vmid == doctest::Approx(0.110).epsilon(5e-3));
-  CHECK(qphi1 == doctest::Approx(0.461).epsilon(5e-3));
+  // Each to half a unit of its last digit (Approx(...).epsilon(5e-3) was absolute: q_v1 to ±15 %).
+  CHECK_REL(period, 1.471, half_unit(1.471, 3));
+  CHECK_REL(qv1, 0.0356, half_unit(0.0356, 4));
+  CHECK_REL(vmid, 0.110, half_unit(0.110, 3));
+  CHECK_REL(qphi1, 0.461, half_unit(0.461, 3));
   CHECK(st["states"]["q_w1"]["period"].get<double>() == doctest::Approx(period / 2).epsilon(1e-4));  // in-plane: 2ω
   CHECK(doc["phase"] == json({"q_phi1", "dq_phi1"}));
   CHECK(doc["units"]["t"] == "s");

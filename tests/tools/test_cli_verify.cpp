@@ -15,7 +15,9 @@
 #include <nlohmann/json.hpp>
 
 #include "cli_harness.hpp"
+#include "tests/approx_rel.hpp"
 
+using aerobif_test::half_unit;
 using clitest::Scratch;
 using nlohmann::json;
 
@@ -334,11 +336,12 @@ units = "imperial"
     CHECK(rel["peak_to_peak"][q].get<double>() <= 1e-3);
   }
   CHECK(rel["max"].get<double>() <= 1e-3);
-  // Against targets.md row 17 (given to 3-4 digits).
-  CHECK(std::abs(period - 1.471) <= 1e-3);
-  CHECK(p2p(pp, "v_mid") == doctest::Approx(0.110).epsilon(5e-3));
-  CHECK(p2p(pp, "q_v1") == doctest::Approx(0.0356).epsilon(5e-3));
-  CHECK(p2p(pp, "q_phi1") == doctest::Approx(0.461).epsilon(5e-3));
+  // Against targets.md row 17 (given to 3-4 digits): each to half a unit of its last digit
+  // (Approx(...).epsilon(5e-3) was absolute: q_v1 to ±15 %).
+  CHECK_REL(period, 1.471, half_unit(1.471, 3));
+  CHECK_REL(p2p(pp, "v_mid"), 0.110, half_unit(0.110, 3));
+  CHECK_REL(p2p(pp, "q_v1"), 0.0356, half_unit(0.0356, 4));
+  CHECK_REL(p2p(pp, "q_phi1"), 0.461, half_unit(0.461, 3));
   CHECK(v["phase"] == json({"q_phi1", "dq_phi1"}));
   CHECK(v["units"]["t"] == "s");
   if (have_matplotlib()) CHECK(clitest::fs::exists(s.dir / "run" / ("verify-" + uz) / "verify.png"));
