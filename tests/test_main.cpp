@@ -1,8 +1,11 @@
 // doctest main of every test executable: doctest's own, plus the skip report of tests/skip.hpp (exit
-// kSkipReturnCode when every test case that ran skipped, so that ctest shows it as skipped).
+// kSkipReturnCode when every test case that ran skipped, so that ctest shows it as skipped), and a
+// failure when a -tc filter matches no test case (a ctest entry whose test case was renamed).
 #define DOCTEST_CONFIG_IMPLEMENT
 #include <doctest/doctest.h>
 
+#include <cstdio>
+#include <cstdlib>
 #include <set>
 #include <string>
 
@@ -47,6 +50,17 @@ int main(int argc, char** argv) {
   doctest::Context context(argc, argv);
   const int rc = context.run();
   if (context.shouldExit()) return rc;  // --list-test-cases, --help, ...
+  // A ctest entry names its test case (-tc=NAME): if the name matches none (renamed, mistyped), doctest
+  // would run nothing and pass; fail instead.
+  bool named = false;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    named = named || a.rfind("-tc=", 0) == 0 || a.rfind("--test-case=", 0) == 0;
+  }
+  if (named && g_run == 0) {
+    std::fprintf(stderr, "test_main: no test case matches the -tc filter\n");
+    return EXIT_FAILURE;
+  }
   if (rc == 0 && g_run > 0 && g_skipped.size() == g_run) return aerobif_test::kSkipReturnCode;
   return rc;
 }
