@@ -5,6 +5,7 @@ include(${doctest_DIR}/doctest.cmake)
 
 add_library(test_main STATIC test_main.cpp)
 target_link_libraries(test_main PUBLIC doctest::doctest fmt::fmt)  # fmt: tests/approx_rel.hpp
+target_include_directories(test_main PRIVATE ${PROJECT_SOURCE_DIR})  # tests/skip.hpp
 
 function(aerobif_test_area area)
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/*.cpp)

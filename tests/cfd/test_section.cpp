@@ -56,7 +56,7 @@ TEST_CASE("naca 0012 closes at the trailing edge with 12 percent thickness at 30
   for (int i = 1; i < 100; ++i) CHECK(s.points[200 - i].y() == -s.points[i].y());
 }
 
-TEST_CASE("naca 2412 is cambered and not symmetric") {
+TEST_CASE("naca 2412 has its 2 percent mean line at 40 percent chord and is not symmetric") {
   const Section s = naca4("2412", 128);
   CHECK_FALSE(s.symmetric);
   CHECK(signed_area(s) > 0);

@@ -6,6 +6,7 @@
 #include <cont/po/periodic_problem.hpp>
 
 #include "problems.hpp"
+#include "tests/approx_rel.hpp"
 
 using namespace cont;
 using namespace cont::po;
@@ -58,6 +59,8 @@ TEST_CASE("collocation corrects a distorted guess onto the Hopf normal-form cycl
   std::vector<double> mods;
   for (int i = 0; i < fl.multipliers.size(); ++i) if (i != fl.trivial) mods.push_back(std::abs(fl.multipliers[i]));
   std::sort(mods.begin(), mods.end());
-  CHECK(mods[0] == doctest::Approx(std::exp(-T)).epsilon(1e-6));
-  CHECK(mods[1] == doctest::Approx(std::exp(-2 * (mu - hnf.mu0) * T)).epsilon(1e-6));
+  MESSAGE("multipliers ", mods[0], " (exact ", std::exp(-T), "), ", mods[1], " (", std::exp(-2 * (mu - hnf.mu0) * T), ")");
+  // Relative: exp(-T) = 0.043 here, where Approx(...).epsilon(1e-6) was 2.3e-5 relative.
+  CHECK_REL(mods[0], std::exp(-T), 1e-6);
+  CHECK_REL(mods[1], std::exp(-2 * (mu - hnf.mu0) * T), 1e-6);
 }

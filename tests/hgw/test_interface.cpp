@@ -216,12 +216,14 @@ TEST_CASE("rest is an equilibrium at alpha0 = 0 without drag - drag bends the wi
   Eigen::VectorXd x = Eigen::VectorXd::Zero(12);
   CHECK(hgw_test::equilibrium(m, p, x) < 1e-10);
   m.monitors(x, p, mon);
-  // Uniform drag ρV²bC_D0 on a cantilever: w_tip ≈ qL⁴/(8D_η) (here 1.19e-5 m); Ritz is within 1 %.
+  // Uniform drag ρV²bC_D0 on a cantilever: w_tip ≈ qL⁴/(8D_η) = 1.932e-4 m here. Two clamped-free Ritz
+  // modes give −9.1e-4 relative (measured), so 2e-3. Relative: Approx(...).epsilon(1e-2) was ±1 cm, 50 times
+  // the deflection, and took either sign.
   const double q = 1.225 * 225 * 0.9144 * 0.01, L = 30.48, Deta = 144 * 9.772e6;
   const double w_beam = q * std::pow(L, 4) / (8 * Deta);
   MESSAGE("w_tip ", mon[2], " m, beam theory ", w_beam, " m, relative difference ", mon[2] / w_beam - 1);
   CHECK(mon[2] > 0);  // aft, with the drag
-  CHECK_REL(mon[2], w_beam, 1e-2);
+  CHECK_REL(mon[2], w_beam, 2e-3);
   CHECK(std::abs(mon[0]) < 1e-12);  // no lift at α0 = 0: no out-of-plane bending
 }
 

@@ -127,13 +127,17 @@ TEST_CASE("stiff Robertson kinetics: BDF with the exact Jacobian" * doctest::tes
                                  {.t_end = 40.0, .dt_output = 0.4, .rtol = 1e-10, .atol = 1e-16});
   REQUIRE(r.ok());
   CHECK(r.jacobian == cont::Derivative::exact);
-  // Reference at t = 40 (Hairer & Wanner II, §IV.10; 7 digits; scipy Radau/BDF/LSODA at rtol 1e-13
-  // give 7.1582706872e-01, 9.1855347646e-06, 2.8416374575e-01). Rounding to 7 digits is 1.8e-7
-  // relative at most (u3); the 1e-6 relative checked is the claim, CVODE at rtol 1e-10 meets it by far.
+  // Reference at t = 40 (Hairer & Wanner II, §IV.10; 7 digits): rounded to 7 digits it is up to 1.8e-7
+  // off (u3), so 2e-7 relative. Relative: Approx(9.185535e-06).epsilon(1e-6) accepted u2 within 11 %.
   MESSAGE(fmt::format("Robertson u(40) = {:.10e} {:.10e} {:.10e}", r.u_final[0], r.u_final[1], r.u_final[2]));
-  CHECK_REL(r.u_final[0], 7.158271e-01, 1e-6);
-  CHECK_REL(r.u_final[1], 9.185535e-06, 1e-6);  // was absolute: accepted 11 %
-  CHECK_REL(r.u_final[2], 2.841638e-01, 1e-6);
+  CHECK_REL(r.u_final[0], 7.158271e-01, 2e-7);
+  CHECK_REL(r.u_final[1], 9.185535e-06, 2e-7);
+  CHECK_REL(r.u_final[2], 2.841638e-01, 2e-7);
+  // To 10 digits (scipy Radau, BDF and LSODA at rtol 1e-13 agree on them): the global error of CVODE at
+  // rtol 1e-10 is the 10^3·rtol of the file's header at most; measured 7e-10, 2.2e-9, 1.8e-9.
+  CHECK_REL(r.u_final[0], 7.1582706872e-01, 1e-7);
+  CHECK_REL(r.u_final[1], 9.1855347646e-06, 1e-7);
+  CHECK_REL(r.u_final[2], 2.8416374575e-01, 1e-7);
   CHECK(r.u_final.sum() == doctest::Approx(1.0).epsilon(1e-10));  // mass conservation
   MESSAGE("Robertson to t = 40: ", r.stats.steps, " steps, ", r.stats.jacobian_evals, " Jacobians");
   CHECK(r.stats.steps < 2000);

@@ -9,6 +9,7 @@
 #include <cont/integrate/settle.hpp>
 
 #include "systems.hpp"
+#include "tests/approx_rel.hpp"
 
 using cont::SettleKind;
 using cont::Trend;
@@ -85,7 +86,7 @@ TEST_CASE("Hopf normal form below the bifurcation decays to the equilibrium" * d
     CHECK(s.trend == Trend::decaying);
     // Only an estimate: the crossings of the mean of a decaying oscillation shift from cycle to
     // cycle (the zeros of e^{−λt}cos ωt are periodic; those of a level ≠ 0 are not). Measured 1 %.
-    CHECK(s.period == doctest::Approx(2 * pi / 3).epsilon(0.02));
+    CHECK_REL(s.period, 2 * pi / 3, 0.02);
   }
 }
 

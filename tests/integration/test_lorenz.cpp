@@ -8,6 +8,7 @@
 #include <cont/po/periodic_continuer.hpp>
 
 #include "models/expression/expression_model.hpp"
+#include "tests/approx_rel.hpp"
 
 using namespace cont;
 
@@ -52,7 +53,10 @@ TEST_CASE("Lorenz: pitchfork at r = 1 and subcritical Hopf points at r_H") {
     }
     const po::PeriodicBranch& br = pc.branch();
     CHECK(br.stop_reason.find("homoclinic") != std::string::npos);
-    CHECK(br.points.back().orbit.p == doctest::Approx(13.926).epsilon(1e-3));
+    MESSAGE(fmt::format("last point r = {:.7f}, period {:.4g}", br.points.back().orbit.p, br.points.back().orbit.T));
+  // Sparrow's 13.926 (5 digits: a unit of the last is 7.2e-5 relative); the branch stops at a finite
+  // period, measured at 13.92670 (5.0e-5). Approx(13.926).epsilon(1e-3) was 1.1e-3 relative.
+  CHECK_REL(br.points.back().orbit.p, 13.926, 1e-4);
     // Saddle cycles, wherever the multipliers are trustworthy (trivial multiplier within 1e-6 of 1;
     // close to the homoclinic orbit they span 1e±30 and are not).
     for (std::size_t i = 1; i < br.points.size(); ++i)

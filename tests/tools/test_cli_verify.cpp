@@ -115,8 +115,7 @@ TEST_CASE("verify a stable Brusselator LCO label: period and amplitudes agree wi
                          << rel["peak_to_peak"]["y"].get<double>());
   const double T = v["branch_values"]["period"];
   CHECK(std::abs(v["simulated"]["period"].get<double>() - T) <= 1e-3 * T);
-  CHECK(p2p(v["simulated"]["peak_to_peak"], "x") ==
-        doctest::Approx(p2p(v["branch_values"]["peak_to_peak"], "x")).epsilon(1e-3));
+  CHECK_REL(p2p(v["simulated"]["peak_to_peak"], "x"), p2p(v["branch_values"]["peak_to_peak"], "x"), 1e-3);
   CHECK(v["runs"][0]["integration"]["t_reached"].get<double>() == doctest::Approx(50 * T).epsilon(1e-9));
   // history.csv: t and the states, 200 samples per period, t = 0 included.
   const std::string csv = clitest::slurp(dir / "history.csv");
@@ -159,6 +158,7 @@ TEST_CASE("verify a stable Brusselator LCO label: period and amplitudes agree wi
     CHECK(ve["branch_values"]["predicted"] == "grows");
     CHECK(ve["branch_values"]["eigenvalue"][0].get<double>() == doctest::Approx(0.25).epsilon(1e-8));
     CHECK(ve["growth"]["observed"] == "grows");
+    MESSAGE("growth rate ", ve["growth"]["rate"].get<double>(), " (Re lambda 0.25)");
     CHECK(ve["growth"]["rate"].get<double>() == doctest::Approx(0.25).epsilon(1e-3));
     CHECK(ve["verdict"]["result"] == "confirmed");
     // It ends on the stable LCO of branch 2.

@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli_harness.hpp"
+#include "tests/approx_rel.hpp"
 
 using clitest::Scratch;
 using nlohmann::json;
@@ -137,8 +138,8 @@ TEST_CASE("verify a branch point of unknown stability from the perturbed equilib
   CHECK(v["simulated_stability"] == "stable");
   // The only cycle at mu = 0.1 is the large one (5e-3 relative: the branch is interpolated between
   // its points, which verify.json reports uncertain to a few 1e-3).
-  CHECK(v["simulated"]["peak_to_peak"]["x"].get<double>() ==
-        doctest::Approx(2 * bautin_radius(0.1, true)).epsilon(5e-3));
+  MESSAGE("peak-to-peak x ", v["simulated"]["peak_to_peak"]["x"].get<double>(), ", closed form ", 2 * bautin_radius(0.1, true));
+  CHECK_REL(v["simulated"]["peak_to_peak"]["x"].get<double>(), 2 * bautin_radius(0.1, true), 5e-3);
 }
 
 TEST_CASE("simulate from an equilibrium with an infinite Jacobian is a one line error naming the entry") {
