@@ -125,9 +125,9 @@ TEST_CASE("quasi-2D naca 0012 slab has a closed positive median dual") {
   CHECK(s.nodes == 2 * s.layer_nodes);
   check_dual(b.mesh);
   // Slab: volume = thickness x (far-field polygon, about 48 sides from the far-field size 2 pi R / 48,
-  // minus the section).
+  // minus the section: 0.6809 t c² for the closed-trailing-edge NACA 0012, test_section.cpp).
   const double t = 0.05, polygon = 24 * 625 * std::sin(2 * std::numbers::pi / 48);
-  CHECK(total_volume(b.mesh) == doctest::Approx(t * (polygon - 0.685 * 0.12)).epsilon(1e-3));
+  CHECK(total_volume(b.mesh) == doctest::Approx(t * (polygon - 0.6809 * 0.12)).epsilon(1e-3));
   // Symmetry planes: both slab faces, with total area vectors equal and opposite.
   const Vec3 sym = boundary_sum(b.mesh, Marker::symmetry);
   CHECK(sym.norm() < 1e-9);

@@ -74,7 +74,7 @@ TEST_CASE("flutter --method k on the HGW case with 3+3+3 modes gives the full-Th
   CHECK(doc["method"] == "k");
   REQUIRE(doc["found"] == true);
   const double V = doc["V_F"].get<double>(), omega = doc["omega_F"].get<double>(), k = doc["k_F"].get<double>();
-  MESSAGE("k-method 3+3: V_F " << V / 0.3048 << " ft/s, omega_F " << omega << " rad/s, k_F " << k);
+  MESSAGE("k-method 3+3+3: V_F " << V / 0.3048 << " ft/s, omega_F " << omega << " rad/s, k_F " << k);
   CHECK_REL(V / 0.3048, 85.44, aerobif_test::half_unit(85.44, 2));
   CHECK_REL(doc["V_F_ft_s"].get<double>(), V / 0.3048, 1e-12);
   CHECK_REL(omega, 3.38, aerobif_test::half_unit(3.38, 2));

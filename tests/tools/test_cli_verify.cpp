@@ -158,8 +158,10 @@ TEST_CASE("verify a stable Brusselator LCO label: period and amplitudes agree wi
     CHECK(ve["branch_values"]["predicted"] == "grows");
     CHECK(ve["branch_values"]["eigenvalue"][0].get<double>() == doctest::Approx(0.25).epsilon(1e-8));
     CHECK(ve["growth"]["observed"] == "grows");
+    // From successive peaks while the motion is still linear (perturbation 1e-5): measured 0.249997, so
+    // 1e-4 relative (Approx(0.25).epsilon(1e-3) was 5e-3 relative).
     MESSAGE("growth rate ", ve["growth"]["rate"].get<double>(), " (Re lambda 0.25)");
-    CHECK(ve["growth"]["rate"].get<double>() == doctest::Approx(0.25).epsilon(1e-3));
+    CHECK_REL(ve["growth"]["rate"].get<double>(), 0.25, 1e-4);
     CHECK(ve["verdict"]["result"] == "confirmed");
     // It ends on the stable LCO of branch 2.
     const json& out = ve["runs"][0]["outcome"];
