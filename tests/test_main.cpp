@@ -1,11 +1,18 @@
 // doctest main of every test executable: doctest's own, plus the skip report of tests/skip.hpp (exit
 // kSkipReturnCode when every test case that ran skipped, so that ctest shows it as skipped), and a
-// failure when a -tc filter matches no test case (a ctest entry whose test case was renamed).
+// failure when a -tc filter matches no test case (a ctest entry whose test case was renamed). Each run
+// gets its own temporary directory (TMPDIR=<TMPDIR or /tmp>/aerobif-tests-<pid>, inherited by the
+// aerobif and mpiexec it starts): the tests' fixed scratch names ("aerobif-test-mpi-lusgs", ...) no
+// longer collide between test cases run in parallel or between developers sharing a machine. It is
+// removed when the run passes and kept (and named on stderr) when it fails.
 #define DOCTEST_CONFIG_IMPLEMENT
 #include <doctest/doctest.h>
 
+#include <unistd.h>
+
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <set>
 #include <string>
 
@@ -47,8 +54,14 @@ void skip(const std::string& reason) {
 }  // namespace aerobif_test
 
 int main(int argc, char** argv) {
+  namespace fs = std::filesystem;
+  const fs::path tmp = fs::temp_directory_path() / ("aerobif-tests-" + std::to_string(::getpid()));
+  fs::create_directories(tmp);
+  ::setenv("TMPDIR", tmp.c_str(), 1);
   doctest::Context context(argc, argv);
   const int rc = context.run();
+  if (rc != 0) std::fprintf(stderr, "test_main: temporary files kept in %s\n", tmp.c_str());
+  else fs::remove_all(tmp);
   if (context.shouldExit()) return rc;  // --list-test-cases, --help, ...
   // A ctest entry names its test case (-tc=NAME): if the name matches none (renamed, mistyped), doctest
   // would run nothing and pass; fail instead.

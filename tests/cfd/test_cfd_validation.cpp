@@ -122,7 +122,7 @@ TEST_CASE("cfd-validation: AR 6 wing at M 0.3 on a coarse mesh has CL within 5 p
                       r.forces["residual_drop"].get<double>(), cl, helmbold, 100 * (cl / helmbold - 1)));
   CHECK(r.code == 0);
   // 5 %: Helmbold's lifting-surface formula is itself a few percent from the exact inviscid wing, and this
-  // coarse mesh adds its discretisation error (measured +0.6 %). Relative: Approx(...).epsilon(0.05) allowed ±36 %.
+  // coarse mesh adds its discretisation error (measured +0.36 %, CL 0.16380). Relative: Approx(...).epsilon(0.05) allowed ±36 %.
   CHECK_REL(cl, helmbold, 0.05);
   check_span_loading(r.forces, 3.0, 1.0);
 }
