@@ -15,7 +15,9 @@
 #include <nlohmann/json.hpp>
 
 #include "cli_harness.hpp"
+#include "tests/approx_rel.hpp"
 
+using aerobif_test::half_unit;
 using clitest::Scratch;
 using nlohmann::json;
 
@@ -113,8 +115,7 @@ TEST_CASE("verify a stable Brusselator LCO label: period and amplitudes agree wi
                          << rel["peak_to_peak"]["y"].get<double>());
   const double T = v["branch_values"]["period"];
   CHECK(std::abs(v["simulated"]["period"].get<double>() - T) <= 1e-3 * T);
-  CHECK(p2p(v["simulated"]["peak_to_peak"], "x") ==
-        doctest::Approx(p2p(v["branch_values"]["peak_to_peak"], "x")).epsilon(1e-3));
+  CHECK_REL(p2p(v["simulated"]["peak_to_peak"], "x"), p2p(v["branch_values"]["peak_to_peak"], "x"), 1e-3);
   CHECK(v["runs"][0]["integration"]["t_reached"].get<double>() == doctest::Approx(50 * T).epsilon(1e-9));
   // history.csv: t and the states, 200 samples per period, t = 0 included.
   const std::string csv = clitest::slurp(dir / "history.csv");
@@ -157,7 +158,10 @@ TEST_CASE("verify a stable Brusselator LCO label: period and amplitudes agree wi
     CHECK(ve["branch_values"]["predicted"] == "grows");
     CHECK(ve["branch_values"]["eigenvalue"][0].get<double>() == doctest::Approx(0.25).epsilon(1e-8));
     CHECK(ve["growth"]["observed"] == "grows");
-    CHECK(ve["growth"]["rate"].get<double>() == doctest::Approx(0.25).epsilon(1e-3));
+    // From successive peaks while the motion is still linear (perturbation 1e-5): measured 0.249997, so
+    // 1e-4 relative (Approx(0.25).epsilon(1e-3) was 5e-3 relative).
+    MESSAGE("growth rate ", ve["growth"]["rate"].get<double>(), " (Re lambda 0.25)");
+    CHECK_REL(ve["growth"]["rate"].get<double>(), 0.25, 1e-4);
     CHECK(ve["verdict"]["result"] == "confirmed");
     // It ends on the stable LCO of branch 2.
     const json& out = ve["runs"][0]["outcome"];
@@ -334,11 +338,12 @@ units = "imperial"
     CHECK(rel["peak_to_peak"][q].get<double>() <= 1e-3);
   }
   CHECK(rel["max"].get<double>() <= 1e-3);
-  // Against targets.md row 17 (given to 3-4 digits).
-  CHECK(std::abs(period - 1.471) <= 1e-3);
-  CHECK(p2p(pp, "v_mid") == doctest::Approx(0.110).epsilon(5e-3));
-  CHECK(p2p(pp, "q_v1") == doctest::Approx(0.0356).epsilon(5e-3));
-  CHECK(p2p(pp, "q_phi1") == doctest::Approx(0.461).epsilon(5e-3));
+  // Against targets.md row 17 (given to 3-4 digits): each to half a unit of its last digit
+  // (Approx(...).epsilon(5e-3) was absolute: q_v1 to ±15 %).
+  CHECK_REL(period, 1.471, half_unit(1.471, 3));
+  CHECK_REL(p2p(pp, "v_mid"), 0.110, half_unit(0.110, 3));
+  CHECK_REL(p2p(pp, "q_v1"), 0.0356, half_unit(0.0356, 4));
+  CHECK_REL(p2p(pp, "q_phi1"), 0.461, half_unit(0.461, 3));
   CHECK(v["phase"] == json({"q_phi1", "dq_phi1"}));
   CHECK(v["units"]["t"] == "s");
   if (have_matplotlib()) CHECK(clitest::fs::exists(s.dir / "run" / ("verify-" + uz) / "verify.png"));
