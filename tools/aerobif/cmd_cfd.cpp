@@ -283,6 +283,7 @@ int run_cfd_on_ranks(const CfdOptions& opt) {
     // Rows written after the checkpoint would come again: keep those up to its iteration only.
     // Every row is checked: a damaged history is bad input naming the line, never a crash.
     const std::string file = (dir / "history.csv").string();
+    if (!fs::is_regular_file(dir / "history.csv")) throw InputError(file, "--restart", "not a regular file");
     std::ifstream in(dir / "history.csv");
     std::string kept, line;
     long previous = 0;
