@@ -9,9 +9,11 @@
 #include <nlohmann/json.hpp>
 #include <vector>
 
+#include "cli_cases.hpp"
 #include "cli_harness.hpp"
 
 using clitest::Scratch;
+using clitest::replaced;
 using nlohmann::json;
 
 namespace {
@@ -28,25 +30,7 @@ parameter = "V"
 range     = [6.096, 24.384]
 )";
 
-const std::string kBrusselator = R"([model]
-states = ["x", "y"]
-[model.parameters]
-a = 1.0
-b = 1.0
-[model.equations]
-x = "a - (b + 1)*x + x^2*y"
-y = "b*x - x^2*y"
-[continuation]
-parameter = "b"
-range     = [1.0, 3.0]
-start     = { x = 1.0, y = 1.0 }
-)";
-
-std::string replaced(std::string text, const std::string& from, const std::string& to) {
-  const auto at = text.find(from);
-  REQUIRE(at != std::string::npos);
-  return text.replace(at, from.size(), to);
-}
+const std::string kBrusselator = clitest::kBrusselatorCase;
 
 void expect_bad(const clitest::Result& r, std::initializer_list<std::string> fragments) {
   CAPTURE(r.err);

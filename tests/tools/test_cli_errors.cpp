@@ -1,30 +1,14 @@
 // Bad input: one line on stderr "FILE: KEY: reason", exit code 2, and no run directory.
 #include <doctest/doctest.h>
 
+#include "cli_cases.hpp"
 #include "cli_harness.hpp"
 
 using clitest::Scratch;
+using clitest::replaced;
 
 namespace {
-const std::string kGood = R"([model]
-states = ["x", "y"]
-[model.parameters]
-a = 1.0
-b = 1.0
-[model.equations]
-x = "a - (b + 1)*x + x^2*y"
-y = "b*x - x^2*y"
-[continuation]
-parameter = "b"
-range     = [1.0, 3.0]
-start     = { x = 1.0, y = 1.0 }
-)";
-
-std::string replaced(std::string text, const std::string& from, const std::string& to) {
-  const auto at = text.find(from);
-  REQUIRE(at != std::string::npos);
-  return text.replace(at, from.size(), to);
-}
+const std::string kGood = clitest::kBrusselatorCase;
 
 /// Runs a bad case and checks the one-line message carries every fragment.
 void expect_bad(const std::string& name, const std::string& text,

@@ -5,9 +5,11 @@
 
 #include <nlohmann/json.hpp>
 
+#include "cli_cases.hpp"
 #include "cli_harness.hpp"
 
 using clitest::Scratch;
+using clitest::replaced;
 
 namespace {
 // Flutter at p = 2 - (a - 0.3)^2 - 2 (b - 0.6)^2: the maximum is p = 2 at a = 0.3, b = 0.6.
@@ -31,12 +33,6 @@ method = "cobyla"
 a = { bounds = [0.0, 1.0] }
 b = { bounds = [0.0, 1.0] }
 )";
-
-std::string replaced(std::string text, const std::string& from, const std::string& to) {
-  const auto at = text.find(from);
-  REQUIRE(at != std::string::npos);
-  return text.replace(at, from.size(), to);
-}
 
 void expect_bad(const std::string& name, const std::string& text, std::initializer_list<const char*> fragments,
                 const std::string& extra = "") {

@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 #include <sys/mount.h>
 
+#include "cli_cases.hpp"
 #include "cli_harness.hpp"
 #include "cli_process.hpp"
 
@@ -17,19 +18,7 @@ namespace fs = std::filesystem;
 namespace {
 /// The Brusselator with a long, finely stepped LCO branch (about 40 s to its end): a run that is
 /// surely still inside its second branch when a test signals it.
-const std::string kSlowCase = R"([model]
-states = ["x", "y"]
-[model.parameters]
-a = 1.0
-b = 1.0
-[model.equations]
-x = "a - (b + 1)*x + x^2*y"
-y = "b*x - x^2*y"
-[continuation]
-parameter = "b"
-range     = [1.0, 3.0]
-start     = { x = 1.0, y = 1.0 }
-at        = [2.5]
+const std::string kSlowCase = clitest::kBrusselatorCase + R"(at        = [2.5]
 [continuation.periodic]
 ntst = 300
 ds = 0.001
@@ -37,7 +26,7 @@ ds_max = 0.001
 max_points = 5000
 )";
 
-/// A quick run of another model: one equilibrium branch, a fold and a branch point, no LCO.
+/// A quick run of another model: one stable equilibrium branch x = sqrt(mu), no LCO.
 const std::string kOtherCase = R"([model]
 states = ["x"]
 [model.parameters]

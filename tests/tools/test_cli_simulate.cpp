@@ -8,11 +8,13 @@
 #include <numbers>
 #include <nlohmann/json.hpp>
 
+#include "cli_cases.hpp"
 #include "cli_harness.hpp"
 #include "tests/approx_rel.hpp"
 
 using aerobif_test::half_unit;
 using clitest::Scratch;
+using clitest::replaced;
 using nlohmann::json;
 
 namespace {
@@ -30,12 +32,6 @@ y = "omega*x + mu*y + sigma*y*(x^2 + y^2)"
 t_end = 60.0
 perturb = 0.05
 )toml";
-
-std::string replaced(std::string text, const std::string& from, const std::string& to) {
-  const auto at = text.find(from);
-  REQUIRE(at != std::string::npos);
-  return text.replace(at, from.size(), to);
-}
 
 bool have_matplotlib() {
   return clitest::fs::exists("/usr/bin/python3") &&

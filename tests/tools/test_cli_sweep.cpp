@@ -6,9 +6,11 @@
 #include <cmath>
 #include <nlohmann/json.hpp>
 
+#include "cli_cases.hpp"
 #include "cli_harness.hpp"
 
 using clitest::Scratch;
+using clitest::replaced;
 using nlohmann::json;
 
 namespace {
@@ -30,12 +32,6 @@ parameter = "b2"
 range     = [-1.5, 1.0]
 seeds     = [-0.5]
 )";
-
-std::string replaced(std::string text, const std::string& from, const std::string& to) {
-  const auto at = text.find(from);
-  REQUIRE(at != std::string::npos);
-  return text.replace(at, from.size(), to);
-}
 
 const json* curve_of_type(const json& curves, const std::string& type) {
   for (const json& c : curves)
