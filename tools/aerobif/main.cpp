@@ -12,6 +12,7 @@
 // could not be written: the message names it), 2 bad input, 3 partial result (stopped early,
 // interrupted by SIGINT/SIGTERM/SIGHUP, or warnings that leave the answer incomplete).
 #include <CLI/CLI.hpp>
+#include <filesystem>
 #include <fmt/format.h>
 
 #include "aerobif/cmd_cfd.hpp"  // cfd
@@ -32,6 +33,9 @@ int main(int argc, char** argv) {
                "flutter/Hopf points, limit cycles)"};
   app.set_version_flag("--version", "aerobif " + version());
   app.require_subcommand(1);
+  // Bad input is one line (README "Exit codes"): CLI11's message without its second line, "Run with
+  // --help for more information." Set before the subcommands, which copy it.
+  app.failure_message([](const CLI::App*, const CLI::Error& e) { return fmt::format("command line: {}\n", e.what()); });
 
   DiagramOptions diagram;
   for (int i = 0; i < argc; ++i) diagram.argv.emplace_back(argv[i]);
@@ -220,6 +224,11 @@ int main(int argc, char** argv) {
     // stays; the run's JSON says "running" (or is absent) unless its final write went through.
     fmt::print(stderr, "aerobif: {}\n", e.what());
     return exit_internal;
+  } catch (const std::filesystem::filesystem_error& e) {
+    // A path given by the user that cannot even be examined (a symbolic-link loop, a name too
+    // long): bad input naming the path, not an internal error.
+    fmt::print(stderr, "{}: -: {}\n", e.path1().string(), e.code().message());
+    return exit_bad_input;
   } catch (const std::exception& e) {
     fmt::print(stderr, "aerobif: internal error: {}\n", e.what());
     return exit_internal;

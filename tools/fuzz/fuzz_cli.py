@@ -317,6 +317,9 @@ def mutate_structure(rng, doc, case_name, extra_files):
         v = rng.choice(EXTREME_NUMBERS)
         get_parent(doc, p)[p[-1]] = v
         tags.append(f"extreme:{'.'.join(p)}={toml_value(v)}")
+        if p[-2:] == ("parameters", "L") and isinstance(v, (float, Raw)) and toml_value(v) in ("1e-300", "4.9e-324",
+                                                                                              "2.2250738585072014e-308"):
+            tags.append("known:tiny-L")
         target(p)
     elif op == "string":
         strs = [(p, v) for p, v in all_paths if isinstance(v, str)]
