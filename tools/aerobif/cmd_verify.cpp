@@ -1191,7 +1191,12 @@ int run_verify(const VerifyOptions& opt) {
         const int i = found.front();
         const double a = ps[static_cast<std::size_t>(i)], b = ps[static_cast<std::size_t>(i + 1)];
         const double s = (p - a) / (b - a);
-        u_guess = (1 - s) * vec_of(pts[static_cast<std::size_t>(i)].at("u")) + s * vec_of(pts[static_cast<std::size_t>(i + 1)].at("u"));
+        const cont::Vec ua = vec_of(pts[static_cast<std::size_t>(i)].at("u"));
+        const cont::Vec ub = vec_of(pts[static_cast<std::size_t>(i + 1)].at("u"));
+        if (ua.size() != n || ub.size() != n)
+          throw InputError(where, "--p", fmt::format("the branch points around {} = {} have {} and {} states, the model {}",
+                                                     c.pname, opt.p, ua.size(), ub.size(), n));
+        u_guess = (1 - s) * ua + s * ub;
       }
     }
   } catch (const json::exception& e) {

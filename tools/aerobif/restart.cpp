@@ -26,8 +26,9 @@ cont::Vec vec_of(const json& a) {
 }
 }  // namespace
 
-RestartPoint read_restart_point(const std::string& from, const ModelInstance& model,
-                                const std::string& parameter) {
+/// read_restart_point, with the JSON errors of a diagram.json of unexpected shape still thrown.
+static RestartPoint read_saved_point(const std::string& from, const ModelInstance& model,
+                                     const std::string& parameter) {
   RestartPoint rp;
   const auto slash = from.find_last_of('/');
   if (slash == std::string::npos || slash + 1 == from.size())
@@ -52,10 +53,14 @@ RestartPoint read_restart_point(const std::string& from, const ModelInstance& mo
     for (const json& sp : br.at("special")) {
       const std::string label = sp.value("label", "");
       const auto t = type_of(sp.value("type", ""));
-      if (t) {
-        const std::string digits = label.substr(cont::to_string(*t).size());
-        if (!digits.empty() && std::all_of(digits.begin(), digits.end(), ::isdigit))
+      const std::string prefix(t ? cont::to_string(*t) : std::string_view());
+      if (t && label.size() > prefix.size() && label.compare(0, prefix.size(), prefix) == 0) {
+        const std::string digits = label.substr(prefix.size());
+        if (std::all_of(digits.begin(), digits.end(), ::isdigit)) {
+          // New labels count on from this one: at most 9 digits, so that the count cannot overflow.
+          if (digits.size() > 9) throw InputError(path.string(), label, "label number out of range");
           rp.used_labels.emplace_back(*t, std::stoi(digits));
+        }
       }
       if (label == rp.label && !found) {
         found = &sp;
@@ -94,9 +99,22 @@ RestartPoint read_restart_point(const std::string& from, const ModelInstance& mo
     rp.kind = RestartPoint::Kind::hopf;
     rp.omega = sp.at("omega").get<double>();
     const json& cv = sp.at("critical_vectors").at(0);
-    rp.q = vec_of(cv.at("re")).cast<cont::Complex>() + cont::Complex(0, 1) * vec_of(cv.at("im")).cast<cont::Complex>();
+    const cont::Vec re = vec_of(cv.at("re")), im = vec_of(cv.at("im"));
+    if (re.size() != n || im.size() != n)
+      throw InputError("--from", from, fmt::format("the saved critical vector has {} and {} states, the model {}",
+                                                   re.size(), im.size(), n));
+    rp.q = re.cast<cont::Complex>() + cont::Complex(0, 1) * im.cast<cont::Complex>();
   }
   return rp;
+}
+
+RestartPoint read_restart_point(const std::string& from, const ModelInstance& model,
+                                const std::string& parameter) {
+  try {
+    return read_saved_point(from, model, parameter);
+  } catch (const json::exception& e) {  // a key missing or of another type
+    throw InputError("--from", from, fmt::format("unexpected content of diagram.json: {}", e.what()));
+  }
 }
 
 }  // namespace aerobif
