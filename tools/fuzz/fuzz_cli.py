@@ -288,6 +288,12 @@ def get_parent(doc, path):
     return d
 
 
+def model_table(doc):
+    """[model] when it is still a table (an earlier mutation may have retyped it), else {}."""
+    m = doc.get("model")
+    return m if isinstance(m, dict) else {}
+
+
 def mutate_structure(rng, doc, case_name, extra_files):
     """Mutates doc in place; returns (tags, targeted dotted paths)."""
     all_paths = paths(doc)
@@ -360,7 +366,7 @@ def mutate_structure(rng, doc, case_name, extra_files):
         tags.append(f"unknown-key:{'.'.join(p + (k,))}")
         target(p + (k,))
     elif op == "expression":
-        eqs = doc.get("model", {}).get("equations")
+        eqs = model_table(doc).get("equations")
         if isinstance(eqs, dict) and eqs:
             k = rng.choice(list(eqs))
             e = rng.choice(EXPRESSIONS)
@@ -372,7 +378,7 @@ def mutate_structure(rng, doc, case_name, extra_files):
         else:
             return mutate_structure(rng, doc, case_name, extra_files)
     elif op == "names":
-        m = doc.get("model", {})
+        m = model_table(doc)
         if "states" in m and isinstance(m["states"], list):
             choice = rng.choice(["state", "param", "equation", "dup-state", "no-eq", "extra-eq"])
             name = rng.choice(IDENT_STRINGS)
@@ -437,8 +443,8 @@ def mutate_structure(rng, doc, case_name, extra_files):
         else:
             return mutate_structure(rng, doc, case_name, extra_files)
     elif op == "option":
-        m = doc.get("model", {})
-        if isinstance(m, dict) and m.get("builtin") == "hgw":
+        m = model_table(doc)
+        if m.get("builtin") == "hgw":
             opts = m.setdefault("options", {})
             if not isinstance(opts, dict):
                 opts = m["options"] = {}
@@ -516,7 +522,7 @@ ODD_SETS = ["=", "==", "=1", "x", "a==1", "model=1", "model.parameters=1", "cont
             "simulate.method=rk4", "simulate.initial=1", "simulate.max_steps=0", "simulate.rtol=1",
             "sweep.parameter=nosuch", "flutter.points=1", "flutter.points=100001", "flutter.range=[0,1]",
             "optimize.method=nosuch", "optimize.max_evaluations=0", "cfd.flow.mach=0", "cfd.nosuch=1",
-            "a=1\nb=2", "a=1 # c", " =1", "a =1", " a=1", "a= 1", "\u00e9=1", "a\u0000=1", "x" * 5000 + "=1",
+            "a=1\nb=2", "a=1 # c", " =1", "a =1", " a=1", "a= 1", "\u00e9=1", "a\u0001=1", "x" * 5000 + "=1",
             "model.parameters.x.y=1", "continuation.periodic=1", "continuation.periodic.ntst=1",
             "continuation.periodic.ncol=8", "continuation.periodic.max_points=99999999999",
             "continuation.at=[nan]", "continuation.start.x=\"a\"", "continuation.start=1",
@@ -672,6 +678,7 @@ def prepare_extras(run_dir, extra):
 
 
 def run_one(binary, run_dir, argv, timeout, env):
+    argv = [a.replace("\x00", "") for a in argv]  # an argument cannot hold a NUL byte
     t0 = time.monotonic()
     with open(os.path.join(run_dir, ".stdout"), "wb") as out, open(os.path.join(run_dir, ".stderr"), "wb") as err:
         p = subprocess.Popen(["timeout", "-k", "5", str(timeout), binary] + argv, cwd=run_dir, stdout=out,
@@ -979,7 +986,13 @@ class Fuzzer:
                 break
             run_dir = os.path.join(self.root, f"run-{i:06d}")
             os.makedirs(run_dir)
-            sub, case_name, raw, argv, tags, extra = self.generate(i, run_dir)
+            try:
+                sub, case_name, raw, argv, tags, extra = self.generate(i, run_dir)
+            except Exception as e:  # a bug of the fuzzer itself: report it, go on
+                print(f"[{i}] fuzzer error in generate: {e!r}", file=sys.stderr, flush=True)
+                self.stats["fuzzer errors"] += 1
+                shutil.rmtree(run_dir, ignore_errors=True)
+                continue
             prepare_extras(run_dir, extra)
             if raw is not None:
                 with open(os.path.join(run_dir, case_name), "wb") as f:
@@ -1020,11 +1033,13 @@ class Fuzzer:
         return 1 if (unknown or (self.args.strict and self.findings)) else 0
 
     def summary(self):
-        total = sum(self.stats.values())
+        total = sum(self.stats[s] for s in SUBCOMMANDS)
         print(f"\n== aerobif fuzz: seed {self.args.seed}, {total} runs")
         for s in SUBCOMMANDS:
             if self.stats[s]:
                 print(f"   {s:<9} {self.stats[s]}")
+        if self.stats["fuzzer errors"]:
+            print(f"   (and {self.stats['fuzzer errors']} mutants the fuzzer failed to make: see stderr)")
         print(f"   slowest: " + ", ".join(f"run {i} ({s}) {dt:.1f} s" for dt, i, s in self.slowest))
         if not self.findings:
             print("no finding")
