@@ -41,6 +41,7 @@ TEST_CASE("fuzz: a command-line error is one line with exit 2") {
   expect_one_line(s.run("sweep case.toml --jobs"), "command line: --jobs");
   expect_one_line(s.run("list a b"), "command line:");
   expect_one_line(s.run("nosuch"), "command line:");
+  expect_one_line(s.run("list a 'b\nc'"), "command line: The following argument was not expected: b\\nc");
   SUBCASE("help is still help") {
     const auto r = s.run("diagram --help");
     CHECK(r.code == 0);

@@ -34,8 +34,13 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", "aerobif " + version());
   app.require_subcommand(1);
   // Bad input is one line (README "Exit codes"): CLI11's message without its second line, "Run with
-  // --help for more information." Set before the subcommands, which copy it.
-  app.failure_message([](const CLI::App*, const CLI::Error& e) { return fmt::format("command line: {}\n", e.what()); });
+  // --help for more information.", and with a newline of an argument it quotes shown as \n. Set
+  // before the subcommands, which copy it.
+  app.failure_message([](const CLI::App*, const CLI::Error& e) {
+    std::string what = e.what();
+    for (auto at = what.find('\n'); at != std::string::npos; at = what.find('\n', at + 2)) what.replace(at, 1, "\\n");
+    return fmt::format("command line: {}\n", what);
+  });
 
   DiagramOptions diagram;
   for (int i = 0; i < argc; ++i) diagram.argv.emplace_back(argv[i]);

@@ -698,7 +698,7 @@ def classify(rc, stderr, dt, timeout):
     """A finding's kind, or None."""
     if SAN_RE.search(stderr):
         return "sanitizer"
-    if rc == 124 or (rc == 137 and dt >= timeout):
+    if rc == 124 or (rc in (137, -9) and dt >= timeout):  # -9: timeout's KILL (-k 5) passed on
         return "timeout"
     if rc < 0 or (128 < rc < 128 + 65 and rc != 124):
         return f"crash (signal {abs(rc) if rc < 0 else rc - 128})"
@@ -1065,6 +1065,7 @@ def main():
     ap.add_argument("--no-cfd", action="store_true", help="leave out aerobif cfd")
     ap.add_argument("--cfd-wing", action="store_true", help="also the 3-D cfd wing case (slower)")
     ap.add_argument("--report", default="", help="findings, JSON lines (default: /tmp/aerobif-fuzz-SEED.jsonl)")
+    ap.add_argument("--append", action="store_true", help="append to --report instead of replacing it")
     ap.add_argument("--keep", action="store_true", help="keep every scratch directory")
     ap.add_argument("--strict", action="store_true", help="exit 1 on known findings too")
     ap.add_argument("--verbose", "-v", action="store_true")
@@ -1074,7 +1075,7 @@ def main():
         sys.exit(f"fuzz_cli.py: {args.binary}: not an executable")
     if not args.report:
         args.report = f"/tmp/aerobif-fuzz-{args.seed}.jsonl"
-    if os.path.exists(args.report) and args.start == 0:
+    if os.path.exists(args.report) and not args.append:
         os.remove(args.report)
     sys.exit(Fuzzer(args).run())
 
