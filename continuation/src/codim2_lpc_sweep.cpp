@@ -40,7 +40,8 @@ std::vector<Curve> lpc_curves_from_gh(std::shared_ptr<const System> sys, const V
                                       int pa, int pb, const std::vector<Curve>& hopf_curves,
                                       const po::PeriodicSettings& ps, const LpcCurveSettings& cs,
                                       Labeler& labels,
-                                      const std::function<void(const std::string&)>& note) {
+                                      const std::function<void(const std::string&)>& note,
+                                      const std::function<bool()>& interrupted) {
   std::vector<Curve> out;
   LpcCurveSettings with_gh = cs;
   for (const Curve& h : hopf_curves)
@@ -51,6 +52,7 @@ std::vector<Curve> lpc_curves_from_gh(std::shared_ptr<const System> sys, const V
     if (h.type != PointType::HB) continue;
     for (const CurveSpecialPoint& gh : h.special) {
       if (gh.type != PointType::GH) continue;
+      if (interrupted && interrupted()) return out;
       double pb_value = 0.0;
       std::string why;
       const auto lpc = lpc_near_generalised_hopf(sys, params, pa, pb, h, gh, ps, pb_value, &why);
@@ -60,7 +62,9 @@ std::vector<Curve> lpc_curves_from_gh(std::shared_ptr<const System> sys, const V
       }
       Vec par = params;
       par[pb] = pb_value;
-      LpcCurve c = follow_lpc_curve(sys, par, pa, pb, *lpc, with_gh, labels);
+      LpcCurveObserver observer;
+      observer.interrupted = interrupted;  // a stop request ends the curve at its next point
+      LpcCurve c = follow_lpc_curve(sys, par, pa, pb, *lpc, with_gh, labels, observer);
       if (c.points.empty()) {
         if (note) note(gh.label + ": no LPC curve: " + c.stop_reason);
         continue;

@@ -254,7 +254,8 @@ std::vector<cont::Curve> cycle_fold_curves(const SweepMember& m, const std::vect
   return cont::lpc_curves_from_gh(m.model.system, m.model.params, m.pa, m.pb, curves, ps, cs, labels,
                                   [&](const std::string& s) {
                                     if (obs.message) obs.message(m, s);
-                                  });
+                                  },
+                                  obs.interrupted);
 }
 
 void run_member(SweepMember& m, const std::vector<std::string>& argv, const SweepObserver& obs) {

@@ -20,6 +20,7 @@ std::vector<Curve> lpc_curves_from_gh(std::shared_ptr<const System> sys, const V
                                       int pa, int pb, const std::vector<Curve>& hopf_curves,
                                       const po::PeriodicSettings& ps, const LpcCurveSettings& cs,
                                       Labeler& labels,
-                                      const std::function<void(const std::string&)>& note = {});
+                                      const std::function<void(const std::string&)>& note = {},
+                                      const std::function<bool()>& interrupted = {});
 
 }  // namespace cont
