@@ -172,7 +172,7 @@ int run_cfd_on_ranks(const CfdOptions& opt) {
   std::optional<RunDirectoryLock> dir_lock;
   std::optional<InputError> dir_refused;
   if (root) try {
-      dir_lock.emplace(dir, opt.restart ? RunLayout{} : RunLayout{kCfdFiles, {}}, opt.force, "--out",
+      dir_lock.emplace(dir, opt.restart ? RunLayout{} : RunLayout{kCfdFiles, {}, {}}, opt.force, "--out",
                        joined_command(opt.argv));
     } catch (const InputError& e) {
       dir_refused = e;
