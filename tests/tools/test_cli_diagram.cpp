@@ -4,27 +4,14 @@
 
 #include <nlohmann/json.hpp>
 
+#include "cli_cases.hpp"
 #include "cli_harness.hpp"
 
 using clitest::Scratch;
 using nlohmann::json;
 
 namespace {
-const char* kBrusselator = R"(
-[model]
-states = ["x", "y"]
-[model.parameters]
-a = 1.0
-b = 1.0
-[model.equations]
-x = "a - (b + 1)*x + x^2*y"
-y = "b*x - x^2*y"
-[continuation]
-parameter = "b"
-range     = [1.0, 3.0]
-start     = { x = 1.0, y = 1.0 }
-at        = [2.5]
-)";
+const std::string kBrusselator = clitest::kBrusselatorCase + "at        = [2.5]\n";
 }  // namespace
 
 TEST_CASE("diagram on the Brusselator: diagram.json - CSVs - manifest and plot") {

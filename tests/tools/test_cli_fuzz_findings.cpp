@@ -6,6 +6,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "cli_cases.hpp"
 #include "cli_harness.hpp"
 
 using clitest::Scratch;
@@ -64,22 +65,7 @@ TEST_CASE("fuzz: a path that is a symbolic-link loop is bad input naming it") {
 
 namespace {
 // Brusselator (a = 1): HB1 at b = 2, UZ labels at b = 2.5; the run directory the tests below edit.
-const char* kBrusselator = R"([model]
-states = ["x", "y"]
-[model.parameters]
-a = 1.0
-b = 1.0
-[model.equations]
-x = "a - (b + 1)*x + x^2*y"
-y = "b*x - x^2*y"
-[continuation]
-parameter = "b"
-range     = [1.0, 3.0]
-start     = { x = 1.0, y = 1.0 }
-at        = [2.5]
-[continuation.periodic]
-max_points = 5
-)";
+const std::string kBrusselator = clitest::kBrusselatorCase + "at        = [2.5]\n[continuation.periodic]\nmax_points = 5\n";
 
 /// Runs the Brusselator diagram into `run`, then lets `edit` change its diagram.json.
 template <class Edit>

@@ -14,6 +14,7 @@
 #include <cmath>
 #include <nlohmann/json.hpp>
 
+#include "cli_cases.hpp"
 #include "cli_harness.hpp"
 #include "tests/approx_rel.hpp"
 
@@ -24,21 +25,7 @@ using nlohmann::json;
 namespace {
 // a = 1: Hopf at b = 1 + a² = 2 (supercritical), stable LCOs for b > 2; UZ labels at b = 2.5 on
 // the equilibrium branch (unstable there: lambda = 0.25 ± 0.968i) and on the LCO branch.
-const char* kBrusselator = R"(
-[model]
-states = ["x", "y"]
-[model.parameters]
-a = 1.0
-b = 1.0
-[model.equations]
-x = "a - (b + 1)*x + x^2*y"
-y = "b*x - x^2*y"
-[continuation]
-parameter = "b"
-range     = [1.0, 3.0]
-start     = { x = 1.0, y = 1.0 }
-at        = [2.5]
-)";
+const std::string kBrusselator = clitest::kBrusselatorCase + "at        = [2.5]\n";
 
 // Bautin normal form in polar form r' = r(mu + r² − r⁴), theta' = 1: subcritical Hopf at mu = 0
 // (l1 > 0); for −1/4 < mu < 0 an unstable cycle r² = (1 − √(1 + 4mu))/2 inside a stable one
