@@ -5,6 +5,7 @@
 // Mach 0 and -0.3 on the slab, --set, a far field inside the O-grid).
 // Run: build/tests/test_cfd -ts=cfd-command
 #include <doctest/doctest.h>
+#include "cfd_run_helpers.hpp"
 
 #include <fmt/core.h>
 #include <nlohmann/json.hpp>
@@ -55,21 +56,7 @@ std::string replaced(std::string text, const std::string& from, const std::strin
 int lines(const std::string& s) { return int(std::count(s.begin(), s.end(), '\n')); }
 
 /// A tiny quasi-2D case (coarse slab, 40 iterations, a few seconds).
-constexpr const char* kSlab = R"(
-[cfd.mesh]
-section = "naca0012"
-points_around = 64
-o_grid_cells = 8
-first_height = 8e-3
-growth = 1.4
-far_field_radius = 10
-[cfd.flow]
-mach = 0.8
-alpha_deg = 1.25
-[cfd.solver]
-max_iterations = 40
-checkpoint_every = 10
-)";
+const std::string kSlab = cfd_run::tiny_case("max_iterations = 40\ncheckpoint_every = 10\n");
 
 /// A tiny rectangular wing (semi-span 2 chords, 4 + 3 layers).
 constexpr const char* kWing = R"(

@@ -16,6 +16,7 @@
 #include <sstream>
 
 #include "cfd/solver/cgns_output.hpp"
+#include "cfd_run_helpers.hpp"
 #include <string>
 
 namespace fs = std::filesystem;
@@ -39,21 +40,7 @@ Result aerobif_cfd(const std::string& args) {
 }
 
 /// A tiny quasi-2D case (coarse slab, 40 iterations).
-constexpr const char* kTiny = R"(
-[cfd.mesh]
-section = "naca0012"
-points_around = 64
-o_grid_cells = 8
-first_height = 8e-3
-growth = 1.4
-far_field_radius = 10
-[cfd.flow]
-mach = 0.8
-alpha_deg = 1.25
-[cfd.solver]
-max_iterations = 40
-checkpoint_every = 10
-)";
+const std::string kTiny = cfd_run::tiny_case("max_iterations = 40\ncheckpoint_every = 10\n");
 
 fs::path write_case(const std::string& name, const std::string& text) {
   const fs::path p = fs::temp_directory_path() / name;
