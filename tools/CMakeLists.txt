@@ -1,5 +1,8 @@
 # The aerobif command line: glue between continuation/ and models/ (and later cfd/).
-file(GLOB AEROBIF_LIB_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/aerobif/*.cpp)
+# tools/aerobif by job: commands/ (one handler per subcommand), input/ (case files and their
+# checks), model_adapters/ (models/ as continuation problems), rundir/ (run directories, their
+# formats, locks, signals, plots), campaigns/ (sweep, LCO runs, optimisation driving the engine).
+file(GLOB_RECURSE AEROBIF_LIB_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/aerobif/*.cpp)
 list(FILTER AEROBIF_LIB_SOURCES EXCLUDE REGEX ".*/main\\.cpp$")
 add_library(aerobif_lib STATIC ${AEROBIF_LIB_SOURCES})
 target_include_directories(aerobif_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

@@ -5,7 +5,7 @@
 //
 // The file also carries a fingerprint: the keys and values that define the solution (mesh, flow,
 // scheme), given by the caller, so that a restart can refuse a checkpoint of another case, naming
-// the keys that differ (the solver does not know the case file: tools/aerobif/cfd_case.cpp makes
+// the keys that differ (the solver does not know the case file: tools/aerobif/input/cfd_case.cpp makes
 // the list). Format 4: magic, header, fingerprint, states, FNV-1a 64 checksum of all before it.
 #pragma once
 

@@ -1,6 +1,6 @@
 // Hopf detection on equilibrium branches where a count of unstable complex eigenvalues misses
 // or invents Hopf points (issue 13, classes 1-4 and 7), each at the step sizes a case file gets
-// by default (ds = 1 %, ds_max = 5 % of the parameter range: tools/aerobif/case_file.cpp), on
+// by default (ds = 1 %, ds_max = 5 % of the parameter range: tools/aerobif/input/case_file.cpp), on
 // problems with closed-form Hopf points.
 // Tolerances: located points to 1e-8 in p (the location tolerance is 1e-11 in arclength, and
 // mission.md asks 1e-6); omega to 1e-6 relative (it is read off the spectrum at the located point,

@@ -11,9 +11,9 @@
 
 #include <cont/codim2/hopf_point.hpp>
 
-#include "aerobif/case_file.hpp"
-#include "aerobif/model_registry.hpp"
-#include "aerobif/optimize_problem.hpp"
+#include "aerobif/input/case_file.hpp"
+#include "aerobif/model_adapters/model_registry.hpp"
+#include "aerobif/campaigns/optimize_problem.hpp"
 #include "optimize_support.hpp"
 #include "tests/approx_rel.hpp"
 

@@ -8,11 +8,11 @@
 #include <cmath>
 #include <string>
 
-#include "aerobif/case_file.hpp"
-#include "aerobif/model_registry.hpp"
-#include "aerobif/optimize_ipopt.hpp"
-#include "aerobif/optimize_nlopt.hpp"
-#include "aerobif/optimize_problem.hpp"
+#include "aerobif/input/case_file.hpp"
+#include "aerobif/model_adapters/model_registry.hpp"
+#include "aerobif/campaigns/optimize_ipopt.hpp"
+#include "aerobif/campaigns/optimize_nlopt.hpp"
+#include "aerobif/campaigns/optimize_problem.hpp"
 #include "optimize_support.hpp"
 
 namespace {

@@ -15,16 +15,16 @@
 #include <filesystem>
 #include <fmt/format.h>
 
-#include "aerobif/cmd_cfd.hpp"  // cfd
-#include "aerobif/cmd_diagram.hpp"
-#include "aerobif/cmd_inspect.hpp"
-#include "aerobif/cmd_optimize.hpp"  // optimize
-#include "aerobif/cmd_simulate.hpp"
-#include "aerobif/cmd_sweep.hpp"  // sweep
-#include "aerobif/cmd_flutter.hpp"  // flutter
-#include "aerobif/cmd_verify.hpp"
-#include "aerobif/input_error.hpp"
-#include "aerobif/output_stream.hpp"
+#include "aerobif/commands/cmd_cfd.hpp"  // cfd
+#include "aerobif/commands/cmd_diagram.hpp"
+#include "aerobif/commands/cmd_inspect.hpp"
+#include "aerobif/commands/cmd_optimize.hpp"  // optimize
+#include "aerobif/commands/cmd_simulate.hpp"
+#include "aerobif/commands/cmd_sweep.hpp"  // sweep
+#include "aerobif/commands/cmd_flutter.hpp"  // flutter
+#include "aerobif/commands/cmd_verify.hpp"
+#include "aerobif/input/input_error.hpp"
+#include "aerobif/rundir/output_stream.hpp"
 #include "aerobif/version.hpp"
 
 int main(int argc, char** argv) {

@@ -1,0 +1,206 @@
+#include "aerobif/campaigns/lco_runs.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <deque>
+#include <fmt/format.h>
+
+#include <cont/po/period_doubling.hpp>
+
+namespace aerobif {
+
+void resolve_periodic_steps(CaseSpec& spec, double start_period) {
+  PeriodicSpec& per = spec.periodic;
+  const auto range = per.range.value_or(std::make_pair(spec.continuation.lo, spec.continuation.hi));
+  const double scale = (range.second - range.first) + std::abs(start_period);
+  // A default yields to the limits the case gives (ds_min ≤ ds ≤ ds_max holds among given values).
+  if (!per.ds_max) per.ds_max = std::max(0.05 * scale, per.ds.value_or(0.0));
+  if (!per.ds_min) per.ds_min = std::min(1e-9 * scale, per.ds.value_or(*per.ds_max));
+  per.ds_min = std::min(*per.ds_min, *per.ds_max);
+  if (!per.ds) per.ds = std::clamp(0.01 * scale, *per.ds_min, *per.ds_max);
+}
+
+double longest_period(const std::vector<HopfSeed>& seeds) {
+  double t = 0.0;
+  for (const HopfSeed& s : seeds)
+    if (s.omega > 0) t = std::max(t, 2.0 * M_PI / s.omega);
+  return t;
+}
+
+cont::po::PeriodicSettings periodic_settings(const CaseSpec& spec, double start_period) {
+  CaseSpec resolved = spec;
+  resolve_periodic_steps(resolved, start_period);
+  cont::po::PeriodicSettings ps;
+  const cont::Settings& s = spec.continuation.settings;
+  ps.ntst = spec.periodic.ntst;
+  ps.ncol = spec.periodic.ncol;
+  ps.max_points = spec.periodic.max_points;
+  const auto range = spec.periodic.range.value_or(std::make_pair(spec.continuation.lo, spec.continuation.hi));
+  ps.p_min = range.first;
+  ps.p_max = range.second;
+  ps.ds = *resolved.periodic.ds;
+  ps.ds_min = *resolved.periodic.ds_min;
+  ps.ds_max = *resolved.periodic.ds_max;
+  ps.corrector.tolerance = std::max(s.tolerance, 1e-10);
+  ps.at = s.at;
+  return ps;
+}
+
+namespace {
+/// +1 / −1: the side of the Hopf point on the branch where the equilibrium has more unstable
+/// eigenvalues (the neighbouring rows of the HB row); 0 if they do not differ.
+int unstable_side(const cont::Branch& br, std::size_t row) {
+  if (row == 0 || row + 1 >= br.points.size()) return 0;
+  const cont::Point& a = br.points[row - 1];
+  const cont::Point& b = br.points[row + 1];
+  const int dn = b.n_unstable - a.n_unstable;
+  const double dp = b.p - a.p;
+  if (dn == 0 || dp == 0) return 0;
+  return (dn > 0) == (dp > 0) ? 1 : -1;
+}
+}  // namespace
+
+std::vector<HopfSeed> hopf_seeds(const std::vector<cont::Branch>& eq) {
+  std::vector<HopfSeed> out;
+  for (const cont::Branch& br : eq)
+    for (const cont::SpecialPoint& hb : br.special)
+      if (hb.type == cont::PointType::HB && hb.critical_vectors.cols() > 0) {
+        HopfSeed seed{hb.point.u, hb.point.p, hb.omega, hb.critical_vectors.col(0), hb.label};
+        // Normal form r' = r(α(p − p_H) + l1 r²): cycles where α(p − p_H)/l1 < 0, i.e. on the
+        // unstable side of the equilibrium if l1 < 0, on its stable side if l1 > 0.
+        const int unstable = unstable_side(br, hb.row);
+        if (std::isfinite(hb.first_lyapunov) && hb.first_lyapunov != 0.0 && hb.criticality != "degenerate")
+          seed.cycle_side = hb.first_lyapunov < 0 ? unstable : -unstable;
+        seed.p_uncertainty = std::abs(hb.bracket.hi - hb.bracket.lo);
+        out.push_back(std::move(seed));
+      }
+  return out;
+}
+
+namespace {
+/// Follows one periodic branch to its end, reporting as it goes; errors end the branch.
+cont::po::PeriodicBranch follow(cont::po::PeriodicContinuer& run, const LcoObserver& observer) {
+  std::size_t reported = 0;
+  auto report = [&] {
+    for (; reported < run.branch().special.size(); ++reported)
+      if (observer.on_special) observer.on_special(run.branch(), run.branch().special[reported]);
+  };
+  auto advance = [&] {
+    try {
+      return run.advance();
+    } catch (const std::exception& e) {
+      run.stop(fmt::format("error: {}", e.what()), false);
+      return false;
+    }
+  };
+  while (advance()) {
+    report();
+    if (observer.on_point) observer.on_point(run.branch());
+    if (observer.interrupted && observer.interrupted()) {
+      run.stop("interrupted", false);
+      break;
+    }
+  }
+  report();
+  return std::move(run).take_branch();
+}
+}  // namespace
+
+std::vector<cont::po::PeriodicBranch> run_lco_branches(const ModelInstance& model, int free,
+                                                       const CaseSpec& spec,
+                                                       const std::vector<HopfSeed>& seeds,
+                                                       cont::Labeler& labels, int first_id,
+                                                       const LcoObserver& observer) {
+  std::vector<cont::po::PeriodicBranch> out;
+  const cont::po::PeriodicSettings ps = periodic_settings(spec, longest_period(seeds));
+  cont::po::PeriodicProblem prob(model.system, model.params, free, ps.ncol);
+  // Work: the Hopf seeds, then the period-doubled branch at every PD of their branches. PDs of the
+  // doubled branches are reported, not followed (a cascade, as in Fig. 7b past 19 m/s, multiplies
+  // the branches toward chaos): `--from RUN_DIR/PDk` continues from one of them.
+  struct Work {
+    std::optional<HopfSeed> hopf;
+    cont::po::Orbit pd_orbit;
+    std::string label;
+    int depth = 0;
+  };
+  std::deque<Work> work;
+  for (const HopfSeed& hb : seeds) work.push_back({hb, {}, hb.label, 0});
+  int id = first_id;
+  while (!work.empty()) {
+    Work w = std::move(work.front());
+    work.pop_front();
+    cont::po::PeriodicStart start;
+    try {
+      start = w.hopf ? cont::po::start_from_hopf(prob, w.hopf->u, w.hopf->p, w.hopf->omega, w.hopf->q, ps, w.label)
+                     : cont::po::start_from_period_doubling(prob, w.pd_orbit, w.label);
+      if (w.hopf) {
+        start.cycle_side = w.hopf->cycle_side;
+        start.p_uncertainty = w.hopf->p_uncertainty;
+      }
+    } catch (const std::runtime_error&) {
+      continue;  // no multiplier near −1 at this PD after all: nothing to switch onto
+    }
+    cont::po::PeriodicContinuer run(prob, ps, labels, std::move(start), id++);
+    out.push_back(follow(run, observer));
+    if (observer.on_branch_done) observer.on_branch_done(out.back());
+    if (observer.interrupted && observer.interrupted()) break;
+    if (w.depth < 1)
+      for (const auto& sp : out.back().special)
+        if (sp.type == cont::PointType::PD) work.push_back({std::nullopt, sp.point.orbit, sp.label, w.depth + 1});
+  }
+  return out;
+}
+
+std::vector<cont::po::PeriodicBranch> run_lco_from_orbit(const ModelInstance& model, int free,
+                                                         const CaseSpec& spec,
+                                                         const cont::po::Orbit& orbit,
+                                                         const std::string& label,
+                                                         cont::PointType type,
+                                                         cont::Labeler& labels, int first_id,
+                                                         const LcoObserver& observer) {
+  std::vector<cont::po::PeriodicBranch> out;
+  cont::po::PeriodicSettings ps = periodic_settings(spec, orbit.T);
+  ps.ncol = orbit.m;
+  cont::Vec params = model.params;
+  params[free] = orbit.p;
+  cont::po::PeriodicProblem prob(model.system, params, free, ps.ncol);
+  // The tangent at the saved orbit, oriented towards increasing parameter.
+  cont::po::Orbit guess = orbit;
+  guess.U.setZero();
+  guess.T = 0.0;
+  guess.p = 1.0;
+  cont::po::Orbit tangent;
+  cont::po::FloquetResult fl;
+  if (!prob.tangent_and_floquet(orbit, orbit, guess, tangent, fl))
+    throw std::runtime_error("no tangent at the saved orbit " + label + " (singular collocation system)");
+  int id = first_id;
+  for (double dir : {1.0, -1.0}) {
+    cont::po::PeriodicStart st;
+    st.orbit = orbit;
+    st.tangent = tangent;
+    st.tangent.U *= dir;
+    st.tangent.T *= dir;
+    st.tangent.p *= dir;
+    st.reference = orbit;
+    st.from = label;
+    st.start_label = label;
+    st.start_type = type;
+    cont::po::PeriodicContinuer run(prob, ps, labels, st, id++);
+    out.push_back(follow(run, observer));
+    if (observer.on_branch_done) observer.on_branch_done(out.back());
+    if (observer.interrupted && observer.interrupted()) return out;
+  }
+  // From a PD label also the period-doubled branch (how a cascade is followed one level further).
+  if (type == cont::PointType::PD) {
+    try {
+      cont::po::PeriodicContinuer run(prob, ps, labels, cont::po::start_from_period_doubling(prob, orbit, label), id++);
+      out.push_back(follow(run, observer));
+      if (observer.on_branch_done) observer.on_branch_done(out.back());
+    } catch (const std::runtime_error&) {
+      // no multiplier near −1 at the saved orbit: nothing to switch onto
+    }
+  }
+  return out;
+}
+
+}  // namespace aerobif

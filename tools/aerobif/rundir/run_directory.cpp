@@ -1,0 +1,367 @@
+#include "aerobif/rundir/run_directory.hpp"
+#include "aerobif/rundir/output_files.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <ctime>
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+#include <toml++/toml.h>
+
+#include "aerobif/version.hpp"
+
+namespace aerobif {
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace {
+constexpr int kLeadingEigenvalues = 6;
+
+
+
+json complex_list(const cont::CVec& v) {
+  json a = json::array();
+  for (int i = 0; i < v.size(); ++i) a.push_back({v[i].real(), v[i].imag()});
+  return a;
+}
+
+/// A warning of an equilibrium branch as the run's list (and stderr) words it.
+std::string branch_warning(const cont::Branch& branch, const std::string& w) {
+  return fmt::format("branch {}: {}", branch.id, w);
+}
+
+}  // namespace
+
+const char* to_string(RunStatus s) {
+  switch (s) {
+    case RunStatus::running: return "running";
+    case RunStatus::complete: return "complete";
+    case RunStatus::partial: return "partial";
+  }
+  return "partial";
+}
+
+/// Everything a diagram run writes: removed at the start of the next one.
+const RunLayout kDiagramLayout{
+    {"manifest.toml", "diagram.json", "special_points.csv", "diagram.png", "diagram.svg", "log.txt"},
+    {"branches", "orbits"},
+    {"verify-"}};  // the default homes of `aerobif verify RUN/LABEL`: they checked the old diagram
+
+RunDirectory::RunDirectory(fs::path dir, const CaseSpec& spec, const ModelInstance& model,
+                           int free_param, bool force, const std::vector<std::string>& argv)
+    : lock_(dir, kDiagramLayout, force, "--out", joined_command(argv)),
+      dir_(std::move(dir)), spec_(spec), model_(model), free_(free_param) {
+  log_ = OutputFile(dir_ / "log.txt");
+  write_results({}, {}, RunStatus::running, {});
+}
+
+void RunDirectory::log(const std::string& line) {
+  log_ << line << '\n';
+  log_.flush();
+}
+
+OutputFile& RunDirectory::table_for(const cont::Branch& branch) {
+  auto& slot = tables_[branch.id];
+  if (!slot.is_open() && !written_.count(branch.id)) {
+    slot = OutputFile(dir_ / "branches" / fmt::format("{}.csv", branch.id));
+    OutputFile& out = slot;
+    out << "step,label,type," << model_.param_names[free_] << ",arclength";
+    for (const auto& s : model_.state_names) out << ',' << s;
+    for (const auto& m : model_.monitor_names) out << ',' << m;
+    out << ",n_unstable,stable";
+    for (int k = 1; k <= kLeadingEigenvalues; ++k) out << ",re_lambda" << k << ",im_lambda" << k;
+    out << '\n';
+    written_[branch.id] = 0;
+  }
+  return slot;
+}
+
+void RunDirectory::write_row(OutputFile& out, const cont::Branch& branch, std::size_t row) {
+  const cont::Point& pt = branch.points[row];
+  out << row << ',' << pt.label << ',' << (pt.label.empty() ? "" : std::string(cont::to_string(pt.type)))
+      << ',' << fmt::format("{:.15g},{:.10g}", pt.p, pt.arclength);
+  for (int i = 0; i < pt.u.size(); ++i) out << fmt::format(",{:.15g}", pt.u[i]);
+  cont::Vec params = model_.params;
+  params[free_] = pt.p;
+  cont::Vec mon;
+  model_.monitors(pt.u, params, mon);
+  for (int i = 0; i < mon.size(); ++i) out << fmt::format(",{:.15g}", mon[i]);
+  out << ',' << pt.n_unstable << ',' << (pt.stable ? 1 : 0);
+  for (int k = 0; k < kLeadingEigenvalues; ++k) {
+    if (k < pt.eigenvalues.size())
+      out << fmt::format(",{:.12g},{:.12g}", pt.eigenvalues[k].real(), pt.eigenvalues[k].imag());
+    else
+      out << ",,";
+  }
+  out << '\n';
+}
+
+void RunDirectory::stream_points(const cont::Branch& branch) {
+  OutputFile& out = table_for(branch);
+  std::size_t& done = written_[branch.id];
+  for (; done + 1 < branch.points.size(); ++done) write_row(out, branch, done);
+  out.flush();
+}
+
+void RunDirectory::finish_branch(const cont::Branch& branch) {
+  OutputFile& out = table_for(branch);
+  std::size_t& done = written_[branch.id];
+  for (; done < branch.points.size(); ++done) write_row(out, branch, done);
+  out.close();
+  // What the continuer noticed but did not report as a point (a test function that jumped without
+  // vanishing): said once, as the branch ends, since the commands' own lists do not carry them.
+  for (const std::string& w : branch.warnings) {
+    log("warning: " + branch_warning(branch, w));
+    fmt::print(stderr, "aerobif: warning: {}\n", branch_warning(branch, w));
+  }
+}
+
+void RunDirectory::write_results(const std::vector<cont::Branch>& branches,
+                                 const std::vector<cont::po::PeriodicBranch>& periodic, RunStatus status,
+                                 const std::vector<std::string>& warnings) {
+  const std::string& pname = model_.param_names[free_];
+  json doc;
+  doc["parameter"] = pname;
+  doc["states"] = model_.state_names;
+  doc["monitors"] = model_.monitor_names;
+  json units = json::object();
+  units[pname] = model_.unit_of(pname);
+  for (const auto& s : model_.state_names) units[s] = model_.unit_of(s);
+  for (const auto& m : model_.monitor_names) units[m] = model_.unit_of(m);
+  doc["units"] = units;
+  doc["model"] = model_.kind;
+  doc["default_measure"] = spec_.plot.measure.empty() ? model_.default_measure : spec_.plot.measure;
+  doc["plot_units"] = spec_.plot.units;
+  doc["status"] = to_string(status);
+  // The run's list holds the equilibrium branches' warnings too (each also in its branch).
+  std::vector<std::string> all_warnings = warnings;
+  for (const cont::Branch& br : branches)
+    for (const std::string& w : br.warnings)
+      if (std::find(all_warnings.begin(), all_warnings.end(), branch_warning(br, w)) == all_warnings.end())
+        all_warnings.push_back(branch_warning(br, w));
+  doc["warnings"] = all_warnings;
+  doc["aerobif_version"] = version();
+  cont::Vec params = model_.params, mon;
+  auto monitors_of = [&](const cont::Point& pt) {
+    params[free_] = pt.p;
+    model_.monitors(pt.u, params, mon);
+    json m = json::object();
+    for (std::size_t i = 0; i < model_.monitor_names.size(); ++i)
+      m[model_.monitor_names[i]] = number_or_null(mon[static_cast<int>(i)]);
+    return m;
+  };
+  json jbranches = json::array();
+  std::string sp_text = "label,type,branch,row," + pname +
+                        ",located,bracket_lo,bracket_hi,omega,first_lyapunov,criticality,n_unstable,note\n";
+  for (const cont::Branch& br : branches) {
+    json jb;
+    jb["id"] = br.id;
+    jb["kind"] = br.kind;
+    jb["from"] = br.from;
+    // The equilibrium continuer counts its point budget a regular end; the branch goes on past it.
+    jb["complete"] = br.complete && br.stop_reason != "max_points reached";
+    jb["stop_reason"] = br.stop_reason;
+    jb["warnings"] = br.warnings;
+    json pts = json::array();
+    for (const cont::Point& pt : br.points) {
+      json jp;
+      jp["p"] = pt.p;
+      jp["u"] = vec_json(pt.u);
+      jp["stable"] = pt.stable;
+      jp["n_unstable"] = pt.n_unstable;
+      jp["monitors"] = monitors_of(pt);
+      if (!pt.label.empty()) jp["label"] = pt.label;
+      pts.push_back(std::move(jp));
+    }
+    jb["points"] = std::move(pts);
+    json specials = json::array();
+    for (const cont::SpecialPoint& sp : br.special) {
+      json js;
+      js["label"] = sp.label;
+      js["type"] = std::string(cont::to_string(sp.type));
+      js["p"] = sp.point.p;
+      js["u"] = vec_json(sp.point.u);
+      js["row"] = sp.row;
+      js["located"] = std::string(cont::to_string(sp.located));
+      js["bracket"] = {number_or_null(sp.bracket.lo), number_or_null(sp.bracket.hi)};
+      js["stable"] = sp.point.stable;
+      js["n_unstable"] = sp.point.n_unstable;
+      js["monitors"] = monitors_of(sp.point);
+      js["eigenvalues"] = complex_list(sp.point.eigenvalues);
+      if (sp.type == cont::PointType::HB) {
+        js["omega"] = number_or_null(sp.omega);
+        js["l1"] = number_or_null(sp.first_lyapunov);
+        js["criticality"] = sp.criticality;
+      }
+      if (sp.critical_vectors.size() > 0) {
+        json vs = json::array();
+        for (int c = 0; c < sp.critical_vectors.cols(); ++c)
+          vs.push_back({{"re", vec_json(sp.critical_vectors.col(c).real())},
+                        {"im", vec_json(sp.critical_vectors.col(c).imag())}});
+        js["critical_vectors"] = std::move(vs);
+      }
+      if (model_.describe_mode && sp.critical_vectors.cols() > 0 &&
+          (sp.type == cont::PointType::HB || sp.type == cont::PointType::LP)) {
+        json mode = json::object();
+        for (const auto& [k, v] : model_.describe_mode(sp.critical_vectors.col(0))) mode[k] = v;
+        js["critical_mode"] = std::move(mode);
+      }
+      if (sp.switch_tangent.size() > 0) js["switch_tangent"] = vec_json(sp.switch_tangent);
+      if (!sp.note.empty()) js["note"] = sp.note;
+      specials.push_back(std::move(js));
+      sp_text += fmt::format("{},{},{},{},{:.15g},{},{:.15g},{:.15g},{},{},{},{},\"{}\"\n", sp.label,
+                             cont::to_string(sp.type), br.id, sp.row, sp.point.p,
+                             cont::to_string(sp.located), sp.bracket.lo, sp.bracket.hi,
+                             std::isfinite(sp.omega) ? fmt::format("{:.15g}", sp.omega) : "",
+                             std::isfinite(sp.first_lyapunov) ? fmt::format("{:.10g}", sp.first_lyapunov) : "",
+                             sp.criticality, sp.point.n_unstable, sp.note);
+    }
+    jb["special"] = std::move(specials);
+    jbranches.push_back(std::move(jb));
+  }
+  for (const cont::po::PeriodicBranch& br : periodic) {
+    json jb;
+    jb["id"] = br.id;
+    jb["kind"] = "periodic";
+    jb["from"] = br.from;
+    jb["complete"] = br.complete;
+    jb["stop_reason"] = br.stop_reason;
+    jb["warnings"] = br.warnings;
+    auto extremes = [&](const cont::po::PeriodicPoint& pt, json& into) {
+      const OrbitSummary sum = summarize_orbit(pt.orbit, model_, free_);
+      into["p"] = pt.orbit.p;
+      into["period"] = pt.orbit.T;
+      // null where the multipliers are too inaccurate to tell (the branch's warnings say where).
+      into["stable"] = pt.stability_known ? json(pt.stable) : json(nullptr);
+      into["n_unstable"] = pt.stability_known ? json(pt.n_unstable) : json(nullptr);
+      into["min"] = vec_json(sum.min);
+      into["max"] = vec_json(sum.max);
+      json m = json::object();
+      for (std::size_t i = 0; i < model_.monitor_names.size(); ++i)
+        m[model_.monitor_names[i]] = {{"min", number_or_null(sum.mon_min[static_cast<int>(i)])},
+                                      {"max", number_or_null(sum.mon_max[static_cast<int>(i)])}};
+      into["monitors"] = std::move(m);
+      json mods = json::array();
+      for (int i = 0; i < pt.floquet.multipliers.size(); ++i) mods.push_back(number_or_null(std::abs(pt.floquet.multipliers[i])));
+      into["multipliers_abs"] = std::move(mods);
+      into["trivial_multiplier_error"] = number_or_null(pt.floquet.trivial_error);
+    };
+    json pts = json::array();
+    for (const cont::po::PeriodicPoint& pt : br.points) {
+      json jp;
+      extremes(pt, jp);
+      if (!pt.label.empty()) jp["label"] = pt.label;
+      pts.push_back(std::move(jp));
+    }
+    jb["points"] = std::move(pts);
+    json specials = json::array();
+    for (const cont::po::PeriodicSpecialPoint& sp : br.special) {
+      json js;
+      js["label"] = sp.label;
+      js["type"] = std::string(cont::to_string(sp.type));
+      extremes(sp.point, js);
+      js["row"] = sp.row;
+      js["located"] = std::string(cont::to_string(sp.located));
+      js["bracket"] = {number_or_null(sp.bracket.lo), number_or_null(sp.bracket.hi)};
+      if (sp.type != cont::PointType::EP) js["multiplier"] = {sp.multiplier.real(), sp.multiplier.imag()};
+      js["multipliers"] = complex_list(sp.point.floquet.multipliers);
+      js["orbit_file"] = fmt::format("orbits/{}.csv", sp.label);
+      // The collocation representation itself, so that a run can restart from this label.
+      const cont::po::Orbit& o = sp.point.orbit;
+      json nodes = json::array();
+      for (int c = 0; c < o.nodes(); ++c) nodes.push_back(vec_json(o.U.col(c)));
+      js["orbit"] = {{"mesh", vec_json(o.mesh)}, {"ncol", o.m}, {"period", o.T}, {"nodes", std::move(nodes)}};
+      if (!sp.note.empty()) js["note"] = sp.note;
+      specials.push_back(std::move(js));
+      sp_text += fmt::format("{},{},{},{},{:.15g},{},{:.15g},{:.15g},,,,{},\"period {:.10g}; multiplier ({:.8g}, {:.8g}){}{}\"\n",
+                             sp.label, cont::to_string(sp.type), br.id, sp.row, sp.point.orbit.p,
+                             cont::to_string(sp.located), sp.bracket.lo, sp.bracket.hi, sp.point.n_unstable,
+                             sp.point.orbit.T, sp.multiplier.real(), sp.multiplier.imag(),
+                             sp.note.empty() ? "" : "; ", sp.note);
+    }
+    jb["special"] = std::move(specials);
+    jbranches.push_back(std::move(jb));
+  }
+  doc["branches"] = std::move(jbranches);
+  write_atomically(dir_ / "diagram.json", doc.dump(1));
+  write_atomically(dir_ / "special_points.csv", sp_text);
+}
+
+std::string resolved_case_text(const CaseSpec& spec, const ModelInstance& instance) {
+  toml::table root;
+  toml::table model;
+  if (!spec.model.builtin.empty()) model.insert("builtin", spec.model.builtin);
+  else {
+    toml::array states;
+    for (const auto& s : instance.state_names) states.push_back(s);
+    model.insert("states", states);
+  }
+  toml::table params;
+  for (std::size_t i = 0; i < instance.param_names.size(); ++i)
+    params.insert(instance.param_names[i], instance.params[static_cast<int>(i)]);
+  model.insert("parameters", params);
+  if (spec.model.builtin.empty()) {
+    toml::table eqs;
+    for (const auto& [s, e] : spec.model.equations) eqs.insert(s, e);
+    model.insert("equations", eqs);
+  } else {
+    toml::table opts;
+    for (const auto& [k, v] : instance.options) opts.insert(k, *toml::parse("v = " + v).get("v"));
+    model.insert("options", opts);
+  }
+  root.insert("model", model);
+  const auto& c = spec.continuation;
+  const cont::Settings& s = c.settings;
+  toml::table ct;
+  ct.insert("parameter", c.parameter);
+  ct.insert("range", toml::array{c.lo, c.hi});
+  toml::table start;
+  for (std::size_t i = 0; i < instance.state_names.size(); ++i) {
+    double v = 0.0;
+    for (const auto& [n, x] : c.start)
+      if (n == instance.state_names[i]) v = x;
+    start.insert(instance.state_names[i], v);
+  }
+  ct.insert("start", start);
+  ct.insert("ds", s.ds);
+  ct.insert("ds_min", s.ds_min);
+  ct.insert("ds_max", s.ds_max);
+  ct.insert("max_points", s.max_points);
+  ct.insert("tolerance", s.tolerance);
+  toml::array at;
+  for (double v : s.at) at.push_back(v);
+  ct.insert("at", at);
+  toml::table per;
+  per.insert("enabled", spec.periodic.enabled);
+  per.insert("ntst", spec.periodic.ntst);
+  per.insert("ncol", spec.periodic.ncol);
+  per.insert("max_points", spec.periodic.max_points);
+  // The steps' defaults depend on the starting period: written once resolved (see cmd_diagram).
+  if (spec.periodic.ds) per.insert("ds", *spec.periodic.ds);
+  if (spec.periodic.ds_min) per.insert("ds_min", *spec.periodic.ds_min);
+  if (spec.periodic.ds_max) per.insert("ds_max", *spec.periodic.ds_max);
+  const auto range = spec.periodic.range.value_or(std::make_pair(c.lo, c.hi));
+  per.insert("range", toml::array{range.first, range.second});
+  ct.insert("periodic", per);
+  root.insert("continuation", ct);
+  toml::table plot;
+  plot.insert("measure", spec.plot.measure.empty() ? instance.default_measure : spec.plot.measure);
+  plot.insert("units", spec.plot.units);
+  root.insert("plot", plot);
+  std::ostringstream os;
+  os << root;
+  return os.str();
+}
+
+void RunDirectory::write_manifest(const std::vector<std::string>& argv) {
+  std::ostringstream os;
+  os << "# Resolved case written by aerobif " << version() << " on " << now_iso() << "\n";
+  os << "# source: " << spec_.path << "\n# command:";
+  for (const auto& a : argv) os << ' ' << a;
+  os << "\n# Re-run exactly this case with: aerobif diagram manifest.toml\n\n"
+     << resolved_case_text(spec_, model_) << "\n";
+  write_atomically(dir_ / "manifest.toml", os.str());
+}
+
+}  // namespace aerobif
