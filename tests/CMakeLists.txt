@@ -140,3 +140,13 @@ add_test(NAME "long: verify hgw-fig10-ar33 branch 2 at V = 22 m/s"
                  $<TARGET_FILE:aerobif> verify ${PROJECT_BINARY_DIR}/long-runs/hgw-fig10-ar33 --branch 2 --p 22 --no-plot)
 set_tests_properties("long: verify hgw-fig10-ar33 branch 2 at V = 22 m/s" PROPERTIES LABELS long TIMEOUT 3600
                      FIXTURES_REQUIRED long-diagram-hgw-fig10-ar33)
+
+# The install rules end to end (tests/install/check_install.py): cmake --install into a fresh prefix
+# (then moved), the installed aerobif draws the Brusselator's diagram with its own plot scripts, and
+# examples/continuation-api builds against the installed package and finds the Hopf point at its
+# closed form. Needs the whole build (man page, completion: `cmake --build build`). About 30 s.
+add_test(NAME "install: the installed tree runs a diagram with its own plots and the example builds against it"
+         COMMAND ${AEROBIF_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/install/check_install.py --build ${PROJECT_BINARY_DIR}
+                 --source ${PROJECT_SOURCE_DIR} --work ${PROJECT_BINARY_DIR}/install-test --cmake ${CMAKE_COMMAND})
+set_tests_properties("install: the installed tree runs a diagram with its own plots and the example builds against it"
+                     PROPERTIES LABELS install TIMEOUT 600)

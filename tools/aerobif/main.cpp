@@ -8,6 +8,7 @@
 //   aerobif cfd CASE.toml [--out DIR] [--set cfd.KEY=VALUE ...] [--restart] [--quiet]
 //   aerobif list RUN_DIR
 //   aerobif plot RUN_DIR [--measure NAME] [--units si|imperial]
+//   aerobif --version
 // Exit codes (README "Exit codes"): 0 complete, 1 failed (an internal error, or a result file that
 // could not be written: the message names it), 2 bad input, 3 partial result (stopped early,
 // interrupted by SIGINT/SIGTERM/SIGHUP, or warnings that leave the answer incomplete).
@@ -31,7 +32,10 @@ int main(int argc, char** argv) {
   using namespace aerobif;
   CLI::App app{"aerobif: bifurcation analysis of nonlinear aeroelastic models (equilibria, "
                "flutter/Hopf points, limit cycles)"};
-  app.set_version_flag("--version", "aerobif " + version());
+  // aerobif --version: version, git commit, the optional parts built in, where plots come from.
+  app.set_version_flag("--version", [] { return version_report(); },
+                       "print the version, git commit, optional parts built in (MPI, CGNS) and the "
+                       "plot scripts' directory, and exit");
   app.require_subcommand(1);
   // Bad input is one line (README "Exit codes"): CLI11's message without its second line, "Run with
   // --help for more information.", and with a newline of an argument it quotes shown as \n. Set
