@@ -33,7 +33,7 @@ set(CPACK_DEBIAN_DEVELOPMENT_PACKAGE_NAME aerobif-dev)
 set(CPACK_DEBIAN_DEVELOPMENT_PACKAGE_SECTION libdevel)
 # What find_package(aerobif) finds in turn (cmake/aerobifConfig.cmake.in) and what the static
 # libraries link.
-set(aerobif_dev_depends "aerobif (= ${PROJECT_VERSION}), cmake, libeigen3-dev, libfmt-dev, libsundials-dev")
+set(aerobif_dev_depends "aerobif (= ${PROJECT_VERSION}), libeigen3-dev, libfmt-dev, libsundials-dev")
 if(AEROBIF_CONFIG_WITH_MPI)
   string(APPEND aerobif_dev_depends ", libopenmpi-dev")
 endif()
