@@ -27,7 +27,8 @@ set(CPACK_DEBIAN_RUNTIME_PACKAGE_SHLIBDEPS ON)
 set(CPACK_DEBIAN_RUNTIME_PACKAGE_DEPENDS "python3, python3-matplotlib, python3-numpy, python3-pandas")
 # gmsh meshes the cfd cases (run as a program); mpiexec runs aerobif cfd on several ranks.
 set(CPACK_DEBIAN_RUNTIME_PACKAGE_RECOMMENDS "gmsh, openmpi-bin")
-set(CPACK_DEBIAN_RUNTIME_DESCRIPTION "${CPACK_PACKAGE_DESCRIPTION_SUMMARY}\n${CPACK_PACKAGE_DESCRIPTION}")
+# (CPack puts CPACK_PACKAGE_DESCRIPTION_SUMMARY first, as the synopsis of both packages.)
+set(CPACK_DEBIAN_RUNTIME_DESCRIPTION "${CPACK_PACKAGE_DESCRIPTION}")
 
 set(CPACK_DEBIAN_DEVELOPMENT_PACKAGE_NAME aerobif-dev)
 set(CPACK_DEBIAN_DEVELOPMENT_PACKAGE_SECTION libdevel)
@@ -42,8 +43,8 @@ if(CGNS_INCLUDE_DIR AND CGNS_LIBRARY)
 endif()
 set(CPACK_DEBIAN_DEVELOPMENT_PACKAGE_DEPENDS "${aerobif_dev_depends}")
 string(CONCAT CPACK_DEBIAN_DEVELOPMENT_DESCRIPTION
-       "aerobif's libraries for C++ programs\nThe continuation engine (cont_core, cont_integrate), the models and the CFD\n"
-       "verifier as static libraries with their headers and a CMake package: find_package(aerobif).")
+       "The C++ libraries of aerobif: the continuation engine (cont_core, cont_integrate), the models\n"
+       "and the CFD verifier, static, with their headers and a CMake package: find_package(aerobif).")
 
 include(CPack)
 cpack_add_component(runtime DISPLAY_NAME "aerobif command")
