@@ -1,6 +1,10 @@
 // `aerobif flutter`: an end-to-end run on an HGW case (2+2+2 modes; targets.md row 17) and the
 // error paths of the [flutter] table (one line "FILE: KEY: reason", exit 2, nothing written).
+#include <cmath>
 #include <doctest/doctest.h>
+#include <sstream>
+#include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -55,9 +59,34 @@ TEST_CASE("flutter state_space on the HGW 2+2+2 case with zeta = 0.003 gives row
   CHECK(doc["flutter"]["direction"] == "destabilising");
   CHECK(doc["modes"].size() == 6);
   CHECK(doc["flutter"]["participation"]["share_phi"].get<double>() > 0.9);
+  // model_options typed as the case file types them, not as TOML text.
+  CHECK(doc["model_options"]["modes_v"] == 2);
+  CHECK(doc["model_options"]["trim"].is_boolean());
+  CHECK(doc["model_options"]["preset"].is_string());
+  // vg.csv in long form: one row per mode and speed, 6 modes x 61 speeds, after the header.
   const std::string csv = clitest::slurp(s.dir / "run" / "vg.csv");
-  CHECK(clitest::line_count(csv) == 62);
-  CHECK(csv.rfind("V,mode1_V,mode1_g,mode1_f_hz,mode1_omega", 0) == 0);
+  CHECK(clitest::line_count(csv) == 1 + 6 * 61);
+  CHECK(csv.rfind("V,mode,g,f_hz,omega,k,dominant\n", 0) == 0);
+  SUBCASE("the flutter mode's rows change the sign of g at V_F") {
+    std::istringstream in(csv);
+    std::string line;
+    std::getline(in, line);
+    const int mode = doc["flutter"]["mode"];
+    double g_below = NAN, g_above = NAN;
+    while (std::getline(in, line)) {
+      std::vector<std::string> f;
+      std::stringstream ls(line);
+      for (std::string x; std::getline(ls, x, ',');) f.push_back(x);
+      REQUIRE(f.size() == 7);
+      if (std::stoi(f[1]) != mode) continue;
+      CHECK(f[6] == "phi");
+      const double V = std::stod(f[0]), g = std::stod(f[2]);
+      if (V < doc["V_F"].get<double>()) g_below = g;
+      else if (std::isnan(g_above)) g_above = g;
+    }
+    CHECK(g_below < 0);
+    CHECK(g_above > 0);
+  }
 }
 
 TEST_CASE("flutter --method k on the HGW case with 3+3+3 modes gives the full-Theodorsen 85.44 ft/s omega 3.38") {

@@ -88,8 +88,8 @@ TEST_CASE("simulate the Hopf normal form: settles at radius sqrt(-mu/sigma) with
   CHECK(clitest::line_count(csv) == 1 + 2001);
   const std::string manifest = clitest::slurp(s.dir / "run/manifest.toml");
   CHECK(manifest.find("[simulate]") != std::string::npos);
-  CHECK(manifest.find("dt_output = 0.0299999") != std::string::npos);  // the default t_end/2000, resolved
-  CHECK(manifest.find("method = 'bdf'") != std::string::npos);
+  CHECK(manifest.find("dt_output = 0.03\n") != std::string::npos);  // the default t_end/2000, resolved, shortest
+  CHECK(manifest.find("method = \"bdf\"") != std::string::npos);
   if (have_matplotlib()) {
     CHECK(clitest::fs::exists(s.dir / "run/simulation.png"));
     CHECK(clitest::fs::exists(s.dir / "run/simulation.svg"));

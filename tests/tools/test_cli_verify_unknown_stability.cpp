@@ -190,10 +190,10 @@ enabled = false
 )");
   REQUIRE(s.run("diagram lin.toml --out run --quiet --no-plot").code == 0);
   const std::string manifest = clitest::slurp(s.dir / "run/manifest.toml");
-  const std::string from = "x = '-x - y'";
+  const std::string from = "x = \"-x - y\"";
   const auto at = manifest.find(from);
   REQUIRE(at != std::string::npos);
-  s.write("run/manifest.toml", std::string(manifest).replace(at, from.size(), "x = '-x^0.5 - y'"));
+  s.write("run/manifest.toml", std::string(manifest).replace(at, from.size(), "x = \"-x^0.5 - y\""));
   const json d = json::parse(clitest::slurp(s.dir / "run/diagram.json"));
   std::string label;
   for (const json& sp : d["branches"][0]["special"])

@@ -65,8 +65,12 @@ def main():
     a2.set_xlabel(px)
     a2.set_ylabel(py)
     a2.grid(True, alpha=0.3)
-    with open(path) as f:
-        title = f.readline().lstrip("# ").strip()
+    # The orbit's parameter and period are its special point's in diagram.json (the CSV is a plain table).
+    title = f"orbit {args.label}"
+    for br in doc.get("branches", []):
+        for sp in br.get("special", []):
+            if sp.get("label") == args.label and "period" in sp:
+                title += f": {doc.get('parameter', 'p')} = {sp['p']:.15g}, period = {sp['period']:.15g}"
     fig.suptitle(title, fontsize=10)
     fig.tight_layout()
     for ext in ("png", "svg"):

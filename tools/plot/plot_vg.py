@@ -41,11 +41,13 @@ def main():
     sc, vu = (1.0 / FT, "ft/s") if units == "imperial" else (1.0, "m/s")
     n = len(doc.get("modes", []))
     method = "k-method (Theodorsen C(k))" if doc.get("method") == "k" else "state-space eigenvalues"
-    def series(i, key):
+    def series(i, key):  # vg.csv in long form: rows of mode i, in sweep order
         out = []
         for r in rows:
+            if r.get("mode") != str(i):
+                continue
             try:
-                out.append(float(r[f"mode{i}_{key}"]))
+                out.append(float(r[key]))
             except (KeyError, ValueError):
                 out.append(math.nan)
         return out

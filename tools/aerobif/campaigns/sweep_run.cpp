@@ -76,18 +76,16 @@ class CurveTable {
     for (int k = 1; k <= kLeadingEigenvalues; ++k) h += fmt::format(",re_lambda{},im_lambda{}", k, k);
     return h + "\n";
   }
-  static std::string num(double v, const char* fmt_spec = "{:.15g}") {
-    return std::isfinite(v) ? fmt::format(fmt::runtime(fmt_spec), v) : std::string();
-  }
+  static std::string num(double v) { return std::isfinite(v) ? fmt::format("{}", v) : std::string(); }
   std::string row(std::size_t i, const cont::CurvePoint& pt, cont::PointType type) const {
-    std::string r = fmt::format("{},{},{},{:.15g},{:.15g},{:.10g}", i, pt.label,
+    std::string r = fmt::format("{},{},{},{},{},{}", i, pt.label,
                                 pt.label.empty() ? "" : label_type(pt.label), pt.pa, pt.pb, pt.arclength);
-    for (int k = 0; k < pt.u.size(); ++k) r += fmt::format(",{:.15g}", pt.u[k]);
-    r += fmt::format(",{},{},{}", num(pt.data.omega), num(pt.data.kappa), num(pt.data.l1, "{:.10g}"));
+    for (int k = 0; k < pt.u.size(); ++k) r += fmt::format(",{}", pt.u[k]);
+    r += fmt::format(",{},{},{}", num(pt.data.omega), num(pt.data.kappa), num(pt.data.l1));
     r += fmt::format(",{},{}", pt.data.n_unstable_other, pt.data.n_unstable_other == 0 ? 1 : 0);
     for (int k = 0; k < kLeadingEigenvalues; ++k) {
       if (k < pt.data.eigenvalues.size())
-        r += fmt::format(",{:.12g},{:.12g}", pt.data.eigenvalues[k].real(), pt.data.eigenvalues[k].imag());
+        r += fmt::format(",{},{}", pt.data.eigenvalues[k].real(), pt.data.eigenvalues[k].imag());
       else
         r += ",,";
     }

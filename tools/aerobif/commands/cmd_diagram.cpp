@@ -190,6 +190,8 @@ int run_diagram(const DiagramOptions& opt) {
       } else {
         lcos = run_lco_branches(model, free, spec, seeds, labels, first_id, lobs);
       }
+    } catch (const OutputError&) {
+      throw;  // a write that failed (a full disk) is exit 1, never "no LCO branch"
     } catch (const std::runtime_error& e) {
       warnings.push_back(fmt::format("no LCO branch: {}", e.what()));
       complete = false;

@@ -61,6 +61,21 @@ json crossing_json(const hgw::FlutterPoint& c, const hgw::Sweep& s) {
   return j;
 }
 
+/// The resolved [model.options] as typed JSON ("modes_v": 2, "trim": false, "aero": "qs0"): each
+/// option's TOML value text read back as its TOML type.
+json options_json(const ModelInstance& model) {
+  json out = json::object();
+  for (const auto& [name, text] : model.options) {
+    const toml::table t = toml::parse("v = " + text);
+    const toml::node* v = t.get("v");
+    if (const auto* s = v->as_string()) out[name] = s->get();
+    else if (const auto* i = v->as_integer()) out[name] = i->get();
+    else if (const auto* f = v->as_floating_point()) out[name] = number_or_null(f->get());
+    else if (const auto* b = v->as_boolean()) out[name] = b->get();
+    else out[name] = text;  // not written by the case reader (numbers, booleans, strings only)
+  }
+  return out;
+}
 
 }  // namespace
 
@@ -113,17 +128,18 @@ int run_flutter(const FlutterOptions& opt) {
   const RunDirectoryLock lock(dir, {{"vg.csv", "flutter.json", "vg.png", "vg.svg", "vf.png", "vf.svg"}, {}},
                               opt.force, "--out", joined_command(opt.argv));
   {
+    // vg.csv in long form: one row per (mode, sweep point), modes one after another, each in
+    // increasing V. k = omega b / V (the k-method's sweep variable; for state space computed).
+    const double b = p[model.param_index("b")];
     std::ostringstream csv;
-    csv << (kmethod ? "k" : "V");
-    for (std::size_t i = 1; i <= sweep.modes.size(); ++i)
-      csv << fmt::format(",mode{0}_V,mode{0}_g,mode{0}_f_hz,mode{0}_omega", i);
-    csv << '\n';
-    for (std::size_t j = 0; j < sweep.abscissa.size(); ++j) {
-      csv << fmt::format("{:.17g}", sweep.abscissa[j]);
-      for (const auto& md : sweep.modes)
-        csv << fmt::format(",{:.17g},{:.17g},{:.17g},{:.17g}", md.V[j], md.g[j], md.omega[j] / (2 * std::numbers::pi),
-                           md.omega[j]);
-      csv << '\n';
+    csv << "V,mode,g,f_hz,omega,k,dominant\n";
+    for (std::size_t i = 0; i < sweep.modes.size(); ++i) {
+      const auto& md = sweep.modes[i];
+      for (std::size_t j = 0; j < sweep.abscissa.size(); ++j) {
+        const double k = kmethod ? sweep.abscissa[j] : md.omega[j] * b / md.V[j];
+        csv << fmt::format("{},{},{},{},{},{},{}\n", md.V[j], i + 1, md.g[j], md.omega[j] / (2 * std::numbers::pi),
+                           md.omega[j], k, md.dominant);
+      }
     }
     write_atomically(dir / "vg.csv", csv.str());
   }
@@ -138,8 +154,7 @@ int run_flutter(const FlutterOptions& opt) {
   doc["points"] = fl.points;
   if (kmethod) doc["k_range"] = {k_range.first, k_range.second};
   else doc["range"] = {range.first, range.second};
-  doc["model_options"] = json::object();
-  for (const auto& [k, v] : model.options) doc["model_options"][k] = v;
+  doc["model_options"] = options_json(model);
   doc["parameters"] = json::object();
   for (std::size_t i = 0; i < model.param_names.size(); ++i) doc["parameters"][model.param_names[i]] = p[static_cast<int>(i)];
   doc["found"] = sweep.flutter.found;

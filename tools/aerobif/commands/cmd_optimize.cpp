@@ -29,7 +29,7 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 
 
-std::string csv_number(double v) { return std::isfinite(v) ? fmt::format("{:.17g}", v) : ""; }
+std::string csv_number(double v) { return std::isfinite(v) ? fmt::format("{}", v) : ""; }  // shortest round-trip
 
 json named(const std::vector<std::string>& names, const cont::Vec& v) {
   json j = json::object();
@@ -121,7 +121,7 @@ int run_optimize(const OptimizeOptions& opt) {
       << resolved_case_text(spec, model) << "\n\n";
     toml::table root;
     root.insert("optimize", optimize_table(design, os));
-    m << root << "\n";
+    m << toml_text(root) << "\n";
     write_atomically(dir / "manifest.toml", m.str());
   }
   OutputFile csv(dir / "history.csv");

@@ -267,7 +267,7 @@ void write_manifest(const fs::path& dir, const CaseSpec& spec, const ModelInstan
   os << "# Resolved case written by aerobif " << version() << " on " << now_iso() << "\n";
   os << "# source: " << spec.path << "\n# command:";
   for (const auto& a : argv) os << ' ' << a;
-  os << "\n# Re-run exactly this simulation with: aerobif simulate manifest.toml\n\n" << root << "\n";
+  os << "\n# Re-run exactly this simulation with: aerobif simulate manifest.toml\n\n" << toml_text(root) << "\n";
   write_atomically(dir / "manifest.toml", os.str());
 }
 

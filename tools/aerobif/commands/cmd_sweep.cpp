@@ -84,7 +84,10 @@ json point_json(const cont::CurvePoint& pt) {
 json curve_json(const cont::Curve& c, const SweepMember& m) {
   json j;
   j["id"] = c.id;
-  j["type"] = std::string(cont::to_string(c.type));
+  // `kind`, as a branch's in diagram.json: what the curve is the locus of (HB, LP, LPC points).
+  // `type` is the same word kept for the scripts written before `kind` (docs/outputs.md).
+  j["kind"] = std::string(cont::to_string(c.type));
+  j["type"] = j["kind"];
   j["from"] = c.from;
   j["complete"] = c.complete;
   j["closed"] = c.closed;
@@ -155,6 +158,9 @@ void write_sweep_json(const SweepJob& job) {
   const std::string& nb = m.param_names[first.pb];
   json doc;
   doc["parameters"] = {na, nb};
+  // Every "p" of the file (points, special points, discontinuities) is a pair in this order:
+  // [p_a, p_b] = [continuation.parameter, sweep.parameter].
+  doc["p_order"] = {na, nb};
   doc["states"] = m.state_names;
   json units = json::object();
   units[na] = m.unit_of(na);
@@ -232,7 +238,7 @@ void write_manifest(const SweepJob& job, const std::vector<std::string>& argv) {
   os << "# source: " << job.spec.path << "\n# command:";
   for (const auto& a : argv) os << ' ' << a;
   os << "\n# Re-run exactly this sweep with: aerobif sweep manifest.toml\n\n"
-     << resolved_case_text(job.spec, job.probe) << "\n\n" << root << "\n";
+     << resolved_case_text(job.spec, job.probe) << "\n\n" << toml_text(root) << "\n";
   write_atomically(job.dir / "manifest.toml", os.str());
 }
 

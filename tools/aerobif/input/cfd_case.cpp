@@ -15,6 +15,7 @@
 #include "aerobif/input/input_check.hpp"
 #include "aerobif/input/input_error.hpp"
 #include "aerobif/input/toml_set.hpp"
+#include "aerobif/rundir/output_files.hpp"  // toml_text
 #include "aerobif/version.hpp"
 
 namespace aerobif {
@@ -311,7 +312,7 @@ CfdCase load_cfd_case(const std::string& path, const std::vector<std::string>& s
   CfdCase c = read_case(path, root);
   if (resolved) {
     std::ostringstream os;
-    os << "# aerobif " << version() << ": " << path << " as resolved (--set applied)\n" << root << "\n";
+    os << "# aerobif " << version() << ": " << path << " as resolved (--set applied)\n" << toml_text(root) << "\n";
     *resolved = os.str();
   }
   return c;

@@ -1,9 +1,13 @@
 #include "aerobif/rundir/output_files.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <ctime>
+#include <sstream>
 
 #include <fmt/format.h>
+
+#include "aerobif/input/input_check.hpp"
 
 namespace aerobif {
 
@@ -13,6 +17,77 @@ nlohmann::json vec_json(const cont::Vec& v) {
   nlohmann::json a = nlohmann::json::array();
   for (int i = 0; i < v.size(); ++i) a.push_back(number_or_null(v[i]));
   return a;
+}
+
+std::string shortest(double v) {
+  if (std::isnan(v)) return "nan";
+  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
+  return fmt::format("{}", v);
+}
+
+namespace {
+
+std::string toml_key(const std::string& k) {
+  const bool bare = !k.empty() && std::all_of(k.begin(), k.end(), [](char c) {
+    return (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '_' || c == '-';
+  });
+  return bare ? k : toml_quoted(k);
+}
+
+std::string toml_value(const toml::node& n);
+
+std::string toml_array(const toml::array& a) {
+  std::string s = "[";
+  for (std::size_t i = 0; i < a.size(); ++i) s += (i ? ", " : "") + toml_value(*a.get(i));
+  return s + "]";
+}
+
+std::string toml_inline(const toml::table& t) {
+  std::string s = "{";
+  bool first = true;
+  for (const auto& [k, v] : t) {
+    s += (first ? " " : ", ") + toml_key(std::string(k.str())) + " = " + toml_value(v);
+    first = false;
+  }
+  return s + (first ? "}" : " }");
+}
+
+std::string toml_value(const toml::node& n) {
+  if (const auto* s = n.as_string()) return toml_quoted(s->get());
+  if (const auto* i = n.as_integer()) return std::to_string(i->get());
+  if (const auto* b = n.as_boolean()) return b->get() ? "true" : "false";
+  if (const auto* f = n.as_floating_point()) {
+    std::string text = shortest(f->get());
+    if (text.find_first_of(".eni") == std::string::npos) text += ".0";  // a float stays a float
+    return text;
+  }
+  if (const auto* a = n.as_array()) return toml_array(*a);
+  if (const auto* t = n.as_table()) return toml_inline(*t);
+  std::ostringstream os;  // dates and times: toml++'s own text
+  n.visit([&](const auto& x) { os << x; });
+  return os.str();
+}
+
+void toml_section(const toml::table& t, const std::string& path, std::string& out) {
+  // An inline table (start = { x = 1.0 }) stays on its key's line; other tables become sections.
+  for (const auto& [k, v] : t)
+    if (!v.is_table() || v.as_table()->is_inline())
+      out += toml_key(std::string(k.str())) + " = " + toml_value(v) + "\n";
+  for (const auto& [k, v] : t) {
+    if (!v.is_table() || v.as_table()->is_inline()) continue;
+    const std::string sub = path.empty() ? toml_key(std::string(k.str())) : path + "." + toml_key(std::string(k.str()));
+    if (!out.empty()) out += "\n";
+    out += "[" + sub + "]\n";
+    toml_section(*v.as_table(), sub, out);
+  }
+}
+
+}  // namespace
+
+std::string toml_text(const toml::table& t) {
+  std::string out;
+  toml_section(t, "", out);
+  return out;
 }
 
 std::string now_iso() {

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include <cont/types.hpp>
+#include <toml++/toml.h>
 
 #include "aerobif/rundir/output_stream.hpp"  // write_atomically, OutputFile
 
@@ -16,6 +17,13 @@ namespace aerobif {
 nlohmann::json number_or_null(double v);
 /// A vector as a JSON array, non-finite entries as null.
 nlohmann::json vec_json(const cont::Vec& v);
+/// The shortest decimal text that reads back as exactly v ({fmt}'s `{}`: 0.1, 1.225, 1e-09),
+/// "nan", "inf" or "-inf" otherwise: how every CSV and TOML file of a run prints its floats.
+std::string shortest(double v);
+/// A TOML document for `t` with every float printed shortest-round-trip (`ds_max = 0.1`, where
+/// toml++'s own printer writes 0.10000000000000001) and always as a float (1.0, not 1): values
+/// first, then sub-tables as [a.b] sections; read back by toml++ it is the same table.
+std::string toml_text(const toml::table& t);
 /// The current UTC time, ISO 8601 ("2026-12-13T21:00:00Z").
 std::string now_iso();
 

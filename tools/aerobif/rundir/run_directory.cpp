@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cstdio>
 #include <ctime>
+#include <numbers>
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 #include <toml++/toml.h>
@@ -31,7 +32,49 @@ std::string branch_warning(const cont::Branch& branch, const std::string& w) {
   return fmt::format("branch {}: {}", branch.id, w);
 }
 
+/// A CSV field: quoted (quotes doubled) when it holds a comma, a quote or a line break.
+std::string csv_field(const std::string& s) {
+  if (s.find_first_of(",\"\n\r") == std::string::npos) return s;
+  std::string r = "\"";
+  for (char c : s) r += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return r + "\"";
+}
+
+/// A number for a CSV cell: shortest round-trip, empty when not finite (not computed there).
+std::string csv_number(double v) { return std::isfinite(v) ? fmt::format("{}", v) : std::string(); }
+
 }  // namespace
+
+std::vector<std::string> participation_groups(const ModelInstance& model) {
+  std::vector<std::string> groups;
+  if (model.describe_mode) {
+    const cont::CVec probe = cont::CVec::Ones(static_cast<int>(model.state_names.size()));
+    for (const auto& [k, v] : model.describe_mode(probe))
+      if (k.rfind("share_", 0) == 0) groups.push_back(k.substr(6));
+    return groups;
+  }
+  return model.state_names;
+}
+
+std::vector<double> participation_shares(const ModelInstance& model, const cont::CVec& q) {
+  std::vector<double> shares;
+  if (model.describe_mode) {
+    for (const auto& [k, v] : model.describe_mode(q))
+      if (k.rfind("share_", 0) == 0) shares.push_back(v);
+    return shares;
+  }
+  const double total = q.squaredNorm();
+  for (int i = 0; i < q.size(); ++i) shares.push_back(total > 0 ? std::norm(q[i]) / total : std::nan(""));
+  return shares;
+}
+
+cont::Complex reported_multiplier(const cont::po::PeriodicSpecialPoint& sp) {
+  if (sp.type != cont::PointType::UZ && sp.type != cont::PointType::EP) return sp.multiplier;
+  const cont::po::FloquetResult& f = sp.point.floquet;
+  for (int i = 0; i < f.multipliers.size(); ++i)  // sorted by decreasing modulus: the first non-trivial
+    if (i != f.trivial) return f.multipliers[i];
+  return {std::nan(""), std::nan("")};
+}
 
 const char* to_string(RunStatus s) {
   switch (s) {
@@ -80,17 +123,17 @@ OutputFile& RunDirectory::table_for(const cont::Branch& branch) {
 void RunDirectory::write_row(OutputFile& out, const cont::Branch& branch, std::size_t row) {
   const cont::Point& pt = branch.points[row];
   out << row << ',' << pt.label << ',' << (pt.label.empty() ? "" : std::string(cont::to_string(pt.type)))
-      << ',' << fmt::format("{:.15g},{:.10g}", pt.p, pt.arclength);
-  for (int i = 0; i < pt.u.size(); ++i) out << fmt::format(",{:.15g}", pt.u[i]);
+      << ',' << fmt::format("{},{}", pt.p, pt.arclength);
+  for (int i = 0; i < pt.u.size(); ++i) out << fmt::format(",{}", pt.u[i]);
   cont::Vec params = model_.params;
   params[free_] = pt.p;
   cont::Vec mon;
   model_.monitors(pt.u, params, mon);
-  for (int i = 0; i < mon.size(); ++i) out << fmt::format(",{:.15g}", mon[i]);
+  for (int i = 0; i < mon.size(); ++i) out << fmt::format(",{}", mon[i]);
   out << ',' << pt.n_unstable << ',' << (pt.stable ? 1 : 0);
   for (int k = 0; k < kLeadingEigenvalues; ++k) {
     if (k < pt.eigenvalues.size())
-      out << fmt::format(",{:.12g},{:.12g}", pt.eigenvalues[k].real(), pt.eigenvalues[k].imag());
+      out << fmt::format(",{},{}", pt.eigenvalues[k].real(), pt.eigenvalues[k].imag());
     else
       out << ",,";
   }
@@ -152,8 +195,14 @@ void RunDirectory::write_results(const std::vector<cont::Branch>& branches,
     return m;
   };
   json jbranches = json::array();
-  std::string sp_text = "label,type,branch,row," + pname +
-                        ",located,bracket_lo,bracket_hi,omega,first_lyapunov,criticality,n_unstable,note\n";
+  // special_points.csv: one row per special point of every branch (docs/outputs.md).
+  const std::vector<std::string> groups = participation_groups(model_);
+  std::string sp_text = "label,type,branch,kind,row," + csv_field(pname) +
+                        ",located,bracket_lo,bracket_hi,omega,period,first_lyapunov,criticality,n_unstable,"
+                        "multiplier_re,multiplier_im";
+  for (const std::string& g : groups) sp_text += ",share_" + csv_field(g);
+  sp_text += ",reason\n";
+  const std::string no_shares(groups.size(), ',');
   for (const cont::Branch& br : branches) {
     json jb;
     jb["id"] = br.id;
@@ -210,12 +259,20 @@ void RunDirectory::write_results(const std::vector<cont::Branch>& branches,
       if (sp.switch_tangent.size() > 0) js["switch_tangent"] = vec_json(sp.switch_tangent);
       if (!sp.note.empty()) js["note"] = sp.note;
       specials.push_back(std::move(js));
-      sp_text += fmt::format("{},{},{},{},{:.15g},{},{:.15g},{:.15g},{},{},{},{},\"{}\"\n", sp.label,
-                             cont::to_string(sp.type), br.id, sp.row, sp.point.p,
-                             cont::to_string(sp.located), sp.bracket.lo, sp.bracket.hi,
-                             std::isfinite(sp.omega) ? fmt::format("{:.15g}", sp.omega) : "",
-                             std::isfinite(sp.first_lyapunov) ? fmt::format("{:.10g}", sp.first_lyapunov) : "",
-                             sp.criticality, sp.point.n_unstable, sp.note);
+      const bool hopf = sp.type == cont::PointType::HB;
+      sp_text += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},,", sp.label, cont::to_string(sp.type), br.id,
+                             br.kind, sp.row, csv_number(sp.point.p), cont::to_string(sp.located),
+                             csv_number(sp.bracket.lo), csv_number(sp.bracket.hi), hopf ? csv_number(sp.omega) : "",
+                             hopf && sp.omega > 0 ? csv_number(2 * std::numbers::pi / sp.omega) : "",
+                             hopf ? csv_number(sp.first_lyapunov) : "", csv_field(sp.criticality),
+                             sp.point.n_unstable);
+      // The critical eigenvector's shares (HB, LP): the columns' definition is the model's (docs/outputs.md).
+      if ((hopf || sp.type == cont::PointType::LP) && sp.critical_vectors.cols() > 0) {
+        for (double v : participation_shares(model_, sp.critical_vectors.col(0))) sp_text += "," + csv_number(v);
+      } else {
+        sp_text += no_shares;
+      }
+      sp_text += "," + csv_field(sp.note) + "\n";
     }
     jb["special"] = std::move(specials);
     jbranches.push_back(std::move(jb));
@@ -264,7 +321,8 @@ void RunDirectory::write_results(const std::vector<cont::Branch>& branches,
       js["row"] = sp.row;
       js["located"] = std::string(cont::to_string(sp.located));
       js["bracket"] = {number_or_null(sp.bracket.lo), number_or_null(sp.bracket.hi)};
-      if (sp.type != cont::PointType::EP) js["multiplier"] = {sp.multiplier.real(), sp.multiplier.imag()};
+      const cont::Complex mu = reported_multiplier(sp);
+      js["multiplier"] = {number_or_null(mu.real()), number_or_null(mu.imag())};
       js["multipliers"] = complex_list(sp.point.floquet.multipliers);
       js["orbit_file"] = fmt::format("orbits/{}.csv", sp.label);
       // The collocation representation itself, so that a run can restart from this label.
@@ -274,11 +332,11 @@ void RunDirectory::write_results(const std::vector<cont::Branch>& branches,
       js["orbit"] = {{"mesh", vec_json(o.mesh)}, {"ncol", o.m}, {"period", o.T}, {"nodes", std::move(nodes)}};
       if (!sp.note.empty()) js["note"] = sp.note;
       specials.push_back(std::move(js));
-      sp_text += fmt::format("{},{},{},{},{:.15g},{},{:.15g},{:.15g},,,,{},\"period {:.10g}; multiplier ({:.8g}, {:.8g}){}{}\"\n",
-                             sp.label, cont::to_string(sp.type), br.id, sp.row, sp.point.orbit.p,
-                             cont::to_string(sp.located), sp.bracket.lo, sp.bracket.hi, sp.point.n_unstable,
-                             sp.point.orbit.T, sp.multiplier.real(), sp.multiplier.imag(),
-                             sp.note.empty() ? "" : "; ", sp.note);
+      sp_text += fmt::format("{},{},{},periodic,{},{},{},{},{},,{},,,{},{},{}{},{}\n", sp.label, cont::to_string(sp.type),
+                             br.id, sp.row, csv_number(sp.point.orbit.p), cont::to_string(sp.located),
+                             csv_number(sp.bracket.lo), csv_number(sp.bracket.hi), csv_number(sp.point.orbit.T),
+                             sp.point.stability_known ? std::to_string(sp.point.n_unstable) : std::string(),
+                             csv_number(mu.real()), csv_number(mu.imag()), no_shares, csv_field(sp.note));
     }
     jb["special"] = std::move(specials);
     jbranches.push_back(std::move(jb));
@@ -350,7 +408,7 @@ std::string resolved_case_text(const CaseSpec& spec, const ModelInstance& instan
   plot.insert("units", spec.plot.units);
   root.insert("plot", plot);
   std::ostringstream os;
-  os << root;
+  os << toml_text(root);
   return os.str();
 }
 

@@ -28,6 +28,20 @@ struct OrbitSummary {
 };
 OrbitSummary summarize_orbit(const cont::po::Orbit& orbit, const ModelInstance& model, int free);
 
+/// Participation of a critical eigenvector q by state group, as special_points.csv and
+/// `aerobif describe` give it. The groups: the model's (the wing: "v", "w", "phi", each the
+/// squared norm of that field's modal coordinates over the sum of the three, rates left out:
+/// models::hgw::HgwModel::participation); a user model: one group per state, |q_i|^2 / |q|^2.
+/// The shares are those of q normalised any way (they sum to 1).
+std::vector<std::string> participation_groups(const ModelInstance& model);
+std::vector<double> participation_shares(const ModelInstance& model, const cont::CVec& q);
+
+/// The multiplier a periodic special point reports (diagram.json `multiplier`, special_points.csv
+/// `multiplier_re`, `multiplier_im`): at LPC, PD, NS and BP the critical one, located there (near
+/// +1, -1, on the unit circle, +1); at UZ and EP, which have none, the non-trivial multiplier of
+/// largest modulus, the one that decides the orbit's stability. NaN without multipliers.
+cont::Complex reported_multiplier(const cont::po::PeriodicSpecialPoint& sp);
+
 /// The case as resolved, every default filled in ([model], [continuation], [plot]), as TOML text:
 /// the body of manifest.toml (other commands append their own tables).
 std::string resolved_case_text(const CaseSpec& spec, const ModelInstance& model);

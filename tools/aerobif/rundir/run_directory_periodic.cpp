@@ -52,15 +52,15 @@ void RunDirectory::write_periodic_row(OutputFile& out, const cont::po::PeriodicB
   const cont::po::PeriodicPoint& pt = branch.points[row];
   const OrbitSummary sum = summarize_orbit(pt.orbit, model_, free_);
   out << row << ',' << pt.label << ',' << (pt.label.empty() ? "" : std::string(cont::to_string(pt.type)))
-      << fmt::format(",{:.15g},{:.15g},{:.10g}", pt.orbit.p, pt.orbit.T, pt.arclength);
+      << fmt::format(",{},{},{}", pt.orbit.p, pt.orbit.T, pt.arclength);
   // Where the multipliers are not accurate enough the stability is unknown: both fields empty.
   if (pt.stability_known) out << fmt::format(",{},{}", pt.n_unstable, pt.stable ? 1 : 0);
   else out << ",,";
-  for (int i = 0; i < sum.min.size(); ++i) out << fmt::format(",{:.12g},{:.12g}", sum.min[i], sum.max[i]);
-  for (int i = 0; i < sum.mon_min.size(); ++i) out << fmt::format(",{:.12g},{:.12g}", sum.mon_min[i], sum.mon_max[i]);
-  out << fmt::format(",{:.3g}", pt.floquet.trivial_error);
+  for (int i = 0; i < sum.min.size(); ++i) out << fmt::format(",{},{}", sum.min[i], sum.max[i]);
+  for (int i = 0; i < sum.mon_min.size(); ++i) out << fmt::format(",{},{}", sum.mon_min[i], sum.mon_max[i]);
+  out << fmt::format(",{}", pt.floquet.trivial_error);
   for (int k = 0; k < kLeadingMultipliers; ++k) {
-    if (k < pt.floquet.multipliers.size()) out << fmt::format(",{:.10g}", std::abs(pt.floquet.multipliers[k]));
+    if (k < pt.floquet.multipliers.size()) out << fmt::format(",{}", std::abs(pt.floquet.multipliers[k]));
     else out << ',';
   }
   out << '\n';
@@ -72,7 +72,8 @@ void RunDirectory::write_orbit_file(const cont::po::PeriodicPoint& pt) const {
   cont::Vec t;
   const cont::Mat S = cont::po::sample(pt.orbit, cs, kSamplesPerInterval, &t);
   std::ostringstream out;
-  out << "# orbit " << pt.label << ": " << model_.param_names[free_] << fmt::format(" = {:.15g}, period = {:.15g}\n", pt.orbit.p, pt.orbit.T);
+  // No comment line: the file is a plain table (pandas.read_csv reads it as it is); the orbit's
+  // parameter and period are its special point's `p` and `period` in diagram.json.
   out << "t";
   for (const auto& s : model_.state_names) out << ',' << s;
   for (const auto& m : model_.monitor_names) out << ',' << m;
@@ -80,10 +81,10 @@ void RunDirectory::write_orbit_file(const cont::po::PeriodicPoint& pt) const {
   cont::Vec params = model_.params, mon;
   params[free_] = pt.orbit.p;
   for (int c = 0; c < S.cols(); ++c) {
-    out << fmt::format("{:.12g}", t[c] * pt.orbit.T);
-    for (int i = 0; i < S.rows(); ++i) out << fmt::format(",{:.12g}", S(i, c));
+    out << fmt::format("{}", t[c] * pt.orbit.T);
+    for (int i = 0; i < S.rows(); ++i) out << fmt::format(",{}", S(i, c));
     model_.monitors(S.col(c), params, mon);
-    for (int i = 0; i < mon.size(); ++i) out << fmt::format(",{:.12g}", mon[i]);
+    for (int i = 0; i < mon.size(); ++i) out << fmt::format(",{}", mon[i]);
     out << '\n';
   }
   write_atomically(dir_ / "orbits" / fmt::format("{}.csv", pt.label), out.str());
