@@ -16,6 +16,7 @@
 #include <fmt/format.h>
 
 #include "aerobif/commands/cmd_cfd.hpp"  // cfd
+#include "aerobif/commands/cmd_describe.hpp"  // describe
 #include "aerobif/commands/cmd_diagram.hpp"
 #include "aerobif/commands/cmd_inspect.hpp"
 #include "aerobif/commands/cmd_optimize.hpp"  // optimize
@@ -173,6 +174,9 @@ int main(int argc, char** argv) {
   cf->add_flag("--quiet,-q", cfd.quiet, "no residual history and no summary on the terminal");
   // ---- end cfd ----
 
+  DescribeOptions describe;  // describe (cmd_describe.hpp)
+  auto* de = add_describe_command(app, describe);
+
   std::string list_dir;
   auto* ls = app.add_subcommand("list", "List the labelled points of a run directory");
   ls->add_option("run_dir", list_dir, "run directory")->required();
@@ -220,6 +224,7 @@ int main(int argc, char** argv) {
       return run_optimize(optimize);
     }
     if (*cf) return run_cfd(cfd);  // cfd
+    if (*de) return run_describe(describe);  // describe
     if (*ls) return run_list(list_dir);
     if (*pl) return run_plot(plot);
   } catch (const InputError& e) {
