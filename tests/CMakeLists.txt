@@ -140,3 +140,69 @@ add_test(NAME "long: verify hgw-fig10-ar33 branch 2 at V = 22 m/s"
                  $<TARGET_FILE:aerobif> verify ${PROJECT_BINARY_DIR}/long-runs/hgw-fig10-ar33 --branch 2 --p 22 --no-plot)
 set_tests_properties("long: verify hgw-fig10-ar33 branch 2 at V = 22 m/s" PROPERTIES LABELS long TIMEOUT 3600
                      FIXTURES_REQUIRED long-diagram-hgw-fig10-ar33)
+
+# Output formats (docs/outputs.md): every JSON result of a run against its schema in docs/schemas/
+# (python3-jsonschema; skipped without it) and every CSV a plain table, by tests/check_schemas.py.
+# Default suite (label "schemas", seconds each): the cheap shipped cases, the HGW ones with fewer
+# modes or points. Label "long": every shipped case's full output, the long runs above included.
+set(check_schemas ${AEROBIF_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/check_schemas.py)
+add_test(NAME "schemas: the schemas are valid and reject broken documents" COMMAND ${check_schemas} --self-test)
+set_tests_properties("schemas: the schemas are valid and reject broken documents" PROPERTIES LABELS schemas
+                     SKIP_RETURN_CODE 77)
+set(schema_runs ${PROJECT_BINARY_DIR}/schema-runs)
+set(cases ${PROJECT_SOURCE_DIR}/models/cases)
+set(hgw_222 --set model.options.modes_v=2 --set model.options.modes_w=2 --set model.options.modes_phi=2)
+# aerobif_schema_test(NAME DIR LABEL COMMAND...): runs `aerobif COMMAND... --out schema-runs/DIR`, validates DIR.
+function(aerobif_schema_test name dir label)
+  add_test(NAME "${name}" COMMAND ${check_schemas} ${schema_runs}/${dir} --
+                                  $<TARGET_FILE:aerobif> ${ARGN} --out ${schema_runs}/${dir} --quiet --no-plot)
+  set_tests_properties("${name}" PROPERTIES LABELS ${label} SKIP_RETURN_CODE 77 TIMEOUT 3600)
+endfunction()
+aerobif_schema_test("schemas: diagram brusselator" brusselator schemas diagram ${cases}/brusselator.toml)
+aerobif_schema_test("schemas: diagram pitchfork-fold" pitchfork-fold schemas diagram ${cases}/pitchfork-fold.toml)
+aerobif_schema_test("schemas: diagram hgw-fig7a with 2+2+2 modes and NTST 20" hgw-fig7a-222 schemas
+                    diagram ${cases}/hgw-fig7a.toml ${hgw_222} --set continuation.periodic.ntst=20)
+aerobif_schema_test("schemas: sweep bt-sweep" bt-sweep schemas sweep ${cases}/bt-sweep.toml)
+aerobif_schema_test("schemas: sweep bt-sweep as a family of two" bt-sweep-family schemas
+                    sweep ${cases}/bt-sweep.toml "--set=sweep.family.s=[-1.0, 1.0]")
+aerobif_schema_test("schemas: flutter hgw-fig7a with 2+2+2 modes" hgw-fig7a-flutter schemas
+                    flutter ${cases}/hgw-fig7a.toml ${hgw_222} --set flutter.points=41)
+aerobif_schema_test("schemas: flutter goland k-method with 2+1+2 modes" goland-flutter-k schemas
+                    flutter ${cases}/goland.toml --method k --set flutter.points=40 --set model.options.modes_v=2
+                    --set model.options.modes_w=1 --set model.options.modes_phi=2)
+aerobif_schema_test("schemas: optimize hgw-optimize-stiffness" hgw-optimize-stiffness schemas
+                    optimize ${cases}/hgw-optimize-stiffness.toml)
+set_tests_properties("schemas: diagram brusselator" PROPERTIES FIXTURES_SETUP schema-brusselator)
+foreach(label UZ2 UZ1)  # an LCO label (orbit) and an equilibrium label (perturbed)
+  aerobif_schema_test("schemas: verify brusselator ${label}" brusselator-verify-${label} schemas
+                      verify ${schema_runs}/brusselator/${label})
+  set_tests_properties("schemas: verify brusselator ${label}" PROPERTIES FIXTURES_REQUIRED schema-brusselator)
+endforeach()
+
+# Long: the shipped cases in full, each with its own command (the simulate and cfd cases write no
+# JSON of these kinds), and the long runs above, validated after their verify tests.
+foreach(case goland hgw-20ft)
+  aerobif_schema_test("long: schemas diagram ${case}" ${case} long diagram ${cases}/${case}.toml)
+endforeach()
+aerobif_schema_test("long: schemas optimize hgw-optimize-flutter" hgw-optimize-flutter long
+                    optimize ${cases}/hgw-optimize-flutter.toml)
+aerobif_schema_test("long: schemas flutter hgw-fig7a" hgw-fig7a-flutter-full long flutter ${cases}/hgw-fig7a.toml)
+aerobif_schema_test("long: schemas flutter goland k-method" goland-flutter-k-full long flutter ${cases}/goland.toml
+                    --method k)
+set_tests_properties("long: diagram hgw-fig7a" PROPERTIES FIXTURES_SETUP long-diagram-hgw-fig7a)
+set_tests_properties("long: sweep hgw-sweep-betaeta with 4+4+4 modes" PROPERTIES FIXTURES_SETUP long-sweep-hgw-sweep-betaeta)
+set_tests_properties("long: sweep hgw-sweep-hysteresis" PROPERTIES FIXTURES_SETUP long-sweep-hgw-sweep-hysteresis)
+foreach(case hgw-fig7a hgw-fig7b hgw-fig10-ar33 hgw-fig10-ar40)
+  add_test(NAME "long: schemas diagram ${case}" COMMAND ${check_schemas} ${PROJECT_BINARY_DIR}/long-runs/${case} --no-run)
+  set_tests_properties("long: schemas diagram ${case}" PROPERTIES LABELS long SKIP_RETURN_CODE 77
+                       FIXTURES_REQUIRED long-diagram-${case})
+endforeach()
+set_tests_properties("long: schemas diagram hgw-fig7b" PROPERTIES DEPENDS "long: verify hgw-fig7b/LPC1;long: verify hgw-fig7b/LPC5")
+set_tests_properties("long: schemas diagram hgw-fig10-ar33" PROPERTIES
+                     DEPENDS "long: verify hgw-fig10-ar33/EP2;long: verify hgw-fig10-ar33 branch 2 at V = 22 m/s")
+set_tests_properties("long: schemas diagram hgw-fig10-ar40" PROPERTIES DEPENDS "long: verify hgw-fig10-ar40/NS1")
+foreach(case hgw-sweep-betaeta hgw-sweep-hysteresis)
+  add_test(NAME "long: schemas sweep ${case}" COMMAND ${check_schemas} ${PROJECT_BINARY_DIR}/long-runs/${case} --no-run)
+  set_tests_properties("long: schemas sweep ${case}" PROPERTIES LABELS long SKIP_RETURN_CODE 77
+                       FIXTURES_REQUIRED long-sweep-${case})
+endforeach()
