@@ -130,6 +130,18 @@ def self_test(validators):
     d = copy.deepcopy(sweep); del d["p_order"]; failures += not expect(validators["sweep"], "sweep: no p_order", d, False)
     d = copy.deepcopy(sweep); d["curves"][0]["kind"] = "hopf"; failures += not expect(
         validators["sweep"], "sweep: unknown curve kind", d, False)
+    # The CSV check: a comment line first, or a row wider than the header, is not a plain table.
+    import tempfile
+    with tempfile.TemporaryDirectory() as tmp:
+        for what, text, valid in (("a plain table", "t,x\n0,1\n", True),
+                                  ("a table after a comment line", "# orbit UZ1\nt,x\n0,1\n", False),
+                                  ("a row wider than the header", "t,x\n0,1,2\n", False)):
+            path = os.path.join(tmp, "t.csv")
+            with open(path, "w") as f:
+                f.write(text)
+            ok = (check_table(path) == "") == valid
+            print(("ok    " if ok else "FAIL  ") + f"csv: {what} is {'accepted' if valid else 'rejected'}")
+            failures += not ok
     return failures
 
 
