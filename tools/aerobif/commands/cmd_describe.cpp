@@ -218,7 +218,7 @@ void print_text(const json& d) {
           text = "[" + text + "]";
         } else if (v.is_object()) {
           for (const auto& [sk, sv] : v.items()) text += (text.empty() ? "" : ", ") + sk + " = " + num(sv);
-          text = "{ " + text + " }";
+          text = text.empty() ? (k == "start" ? "{} (every state 0)" : "{}") : "{ " + text + " }";
         } else {
           text = num(v);
         }
