@@ -52,6 +52,11 @@ class Checker:
         return self.check(obj is not None, what + (" found" if obj is not None else " missing"))
 
 
+def curve_kind(cv):
+    """HB, LP or LPC: a sweep curve's `kind` (its `type` in sweeps written before `kind`)."""
+    return cv.get("kind", cv.get("type"))
+
+
 # ---- diagram.json ----------------------------------------------------------------------------
 
 def special(doc, label):
@@ -180,7 +185,7 @@ def first_instability(curves, beta_eta):
     the spectrum stable; None if no curve passes there."""
     best = None
     for cv in curves:
-        if cv.get("type") != "HB":
+        if curve_kind(cv) != "HB":
             continue
         pts = cv.get("points", [])
         for a, b in zip(pts, pts[1:]):
@@ -239,11 +244,11 @@ def sweep_hysteresis(c, doc):
     curves = doc.get("curves", [])
     for cv in curves:
         c.check(cv.get("complete") is True, f"curve {cv.get('id')} ({cv.get('type')}) complete (stop: {cv.get('stop_reason')!r})")
-    gh = {sp.get("label") for cv in curves if cv.get("type") == "HB" for sp in cv.get("special", []) if sp.get("type") == "GH"}
+    gh = {sp.get("label") for cv in curves if curve_kind(cv) == "HB" for sp in cv.get("special", []) if sp.get("type") == "GH"}
     c.check(len(gh) == 5, f"five GH points on the Hopf curves ({len(gh)}: {sorted(gh)})")
     hh = [sp for cv in curves for sp in cv.get("special", []) if sp.get("type") == "HH"]
     c.check(len(hh) >= 1, f"the double-Hopf point HH ({len(hh)})")
-    lpc = [cv for cv in curves if cv.get("type") == "LPC"]
+    lpc = [cv for cv in curves if curve_kind(cv) == "LPC"]
     c.check(len(lpc) == 5, f"five LPC curves ({len(lpc)})")
     c.check(all(len(cv.get("points", [])) > 1 for cv in lpc), "every LPC curve has points")
     v = first_instability(curves, 144.0)
