@@ -2,6 +2,7 @@
 """Validates a run directory's outputs against docs/schemas/ (docs/outputs.md), after running it.
 
   check_schemas.py RUN_DIR -- COMMAND ...   run COMMAND (exit code 0 expected), then check RUN_DIR
+  check_schemas.py RUN_DIR --partial -- COMMAND ...   the same, exit code 3 (a partial result) accepted too
   check_schemas.py RUN_DIR --no-run         check an existing RUN_DIR
   check_schemas.py --self-test              the schemas are valid draft 2020-12 and reject broken documents
 
@@ -160,14 +161,18 @@ def main(argv):
     run_dir = argv[1]
     validators = load_schemas()
     expect_kind = None
-    if argv[2] == "--no-run":
+    args = argv[2:]
+    accepted = (0,)
+    if args[:1] == ["--partial"]:
+        accepted, args = (0, 3), args[1:]
+    if args[:1] == ["--no-run"]:
         pass
-    elif argv[2] == "--":
-        command = argv[3:]
+    elif args[:1] == ["--"]:
+        command = args[1:]
         expect_kind = result_kind(command)
         rc = subprocess.run(command).returncode
-        print(("ok    " if rc == 0 else "FAIL  ") + f"exit code {rc} of {' '.join(command)}")
-        if rc != 0:
+        print(("ok    " if rc in accepted else "FAIL  ") + f"exit code {rc} of {' '.join(command)}")
+        if rc not in accepted:
             return 1
     else:
         print(__doc__)
