@@ -181,12 +181,14 @@ endforeach()
 
 # Long: the shipped cases in full, each with its own command (the simulate and cfd cases write no
 # JSON of these kinds), and the long runs above, validated after their verify tests.
-aerobif_schema_test("long: schemas diagram hgw-20ft" hgw-20ft long diagram ${cases}/hgw-20ft.toml)
-# goland.toml ends partial (exit 3: its LCO branch's step falls below ds_min near V = 77 m/s, where
-# the multipliers are inaccurate); what it writes must still be valid.
-add_test(NAME "long: schemas diagram goland" COMMAND ${check_schemas} ${schema_runs}/goland --partial --
-              $<TARGET_FILE:aerobif> diagram ${cases}/goland.toml --out ${schema_runs}/goland --quiet --no-plot)
-set_tests_properties("long: schemas diagram goland" PROPERTIES LABELS long SKIP_RETURN_CODE 77 TIMEOUT 3600)
+# goland.toml and hgw-20ft.toml end partial (exit 3: goland's LCO branch stalls below ds_min near
+# V = 77 m/s where its multipliers are inaccurate; hgw-20ft's reaches max_points): what they write
+# must still be valid.
+foreach(case goland hgw-20ft)
+  add_test(NAME "long: schemas diagram ${case}" COMMAND ${check_schemas} ${schema_runs}/${case} --partial --
+                $<TARGET_FILE:aerobif> diagram ${cases}/${case}.toml --out ${schema_runs}/${case} --quiet --no-plot)
+  set_tests_properties("long: schemas diagram ${case}" PROPERTIES LABELS long SKIP_RETURN_CODE 77 TIMEOUT 3600)
+endforeach()
 aerobif_schema_test("long: schemas optimize hgw-optimize-flutter" hgw-optimize-flutter long
                     optimize ${cases}/hgw-optimize-flutter.toml)
 aerobif_schema_test("long: schemas flutter hgw-fig7a" hgw-fig7a-flutter-full long flutter ${cases}/hgw-fig7a.toml)
