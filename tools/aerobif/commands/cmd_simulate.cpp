@@ -3,6 +3,7 @@
 // does not override a parameter here).
 #include "aerobif/commands/cmd_simulate.hpp"
 #include "aerobif/rundir/output_files.hpp"
+#include "aerobif/rundir/manifest_model.hpp"
 
 #include <Eigen/LU>
 #include <chrono>
@@ -222,6 +223,7 @@ void write_manifest(const fs::path& dir, const CaseSpec& spec, const ModelInstan
     toml::table eqs;
     for (const auto& [s, e] : spec.model.equations) eqs.insert(s, e);
     mt.insert("equations", eqs);
+    add_user_monitors_and_units(mt, spec.model);
   } else {
     toml::table opts;
     for (const auto& [k, v] : model.options) opts.insert(k, *toml::parse("v = " + v).get("v"));

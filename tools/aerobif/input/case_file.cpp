@@ -116,7 +116,7 @@ ModelSpec read_model(const Reader& r, const toml::table& root) {
     m.builtin = r.string(*b, "model.builtin");
     r.only_keys(t, "model", {"builtin", "parameters", "options"});
   } else {
-    r.only_keys(t, "model", {"states", "parameters", "equations", "options"});
+    r.only_keys(t, "model", {"states", "parameters", "equations", "options", "monitors", "units"});
     const toml::node* states = t.get("states");
     if (!states) r.fail("model.states", "missing (or give model.builtin)");
     const toml::array& a = r.array(*states, "model.states");
@@ -129,6 +129,25 @@ ModelSpec read_model(const Reader& r, const toml::table& root) {
       m.equations.emplace_back(std::string(k.str()),
                                r.string(v, "model.equations." + std::string(k.str())));
     if (t.get("options")) r.fail("model.options", "options apply to built-in models only");
+    if (auto mons = t.get("monitors"))
+      for (auto&& [k, v] : r.table(*mons, "model.monitors")) {
+        const std::string key = "model.monitors." + std::string(k.str());
+        ModelSpec::Monitor mon{.name = std::string(k.str()), .expression = "", .unit = "", .key = key};
+        if (const toml::table* mt = v.as_table()) {  // { expression = "...", unit = "..." }
+          r.only_keys(*mt, key, {"expression", "unit"});
+          const toml::node* e = mt->get("expression");
+          if (!e) r.fail(key + ".expression", "missing (a monitor is an expression of the states and parameters)");
+          mon.key = key + ".expression";
+          mon.expression = r.string(*e, mon.key);
+          if (auto u = mt->get("unit")) mon.unit = r.string(*u, key + ".unit");
+        } else {
+          mon.expression = r.string(v, key);
+        }
+        m.monitors.push_back(std::move(mon));
+      }
+    if (auto units = t.get("units"))
+      for (auto&& [k, v] : r.table(*units, "model.units"))
+        m.units.emplace_back(std::string(k.str()), r.string(v, "model.units." + std::string(k.str())));
   }
   if (auto p = t.get("parameters"))
     for (auto&& [k, v] : r.table(*p, "model.parameters"))

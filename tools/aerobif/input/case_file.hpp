@@ -25,6 +25,14 @@ struct ModelSpec {
   std::vector<std::pair<std::string, std::string>> equations;  ///< user-defined only
   /// [model.options] (built-in models): name → value as TOML text.
   std::vector<std::pair<std::string, std::string>> options;
+  /// One entry of [model.monitors] (user-defined only): `name = "expression"` or
+  /// `name = { expression = "...", unit = "m" }`; key: the case-file key of the expression text.
+  struct Monitor {
+    std::string name, expression, unit, key;
+  };
+  std::vector<Monitor> monitors;  ///< [model.monitors], in name order (a TOML table has no order)
+  /// [model.units] (user-defined only): state, parameter or monitor name → unit ("m", "rad").
+  std::vector<std::pair<std::string, std::string>> units;
 };
 
 /// [continuation]

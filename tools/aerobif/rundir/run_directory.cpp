@@ -1,5 +1,6 @@
 #include "aerobif/rundir/run_directory.hpp"
 #include "aerobif/rundir/output_files.hpp"
+#include "aerobif/rundir/manifest_model.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -305,6 +306,7 @@ std::string resolved_case_text(const CaseSpec& spec, const ModelInstance& instan
     toml::table eqs;
     for (const auto& [s, e] : spec.model.equations) eqs.insert(s, e);
     model.insert("equations", eqs);
+    add_user_monitors_and_units(model, spec.model);
   } else {
     toml::table opts;
     for (const auto& [k, v] : instance.options) opts.insert(k, *toml::parse("v = " + v).get("v"));
