@@ -29,7 +29,7 @@ ExpressionError definition_error(const std::vector<MonitorDefinition>& monitors)
 }
 }  // namespace
 
-TEST_CASE("monitors evaluate expressions of the states and parameters, in definition order" * doctest::test_suite("expression")) {
+TEST_CASE("monitors evaluate expressions of the states and parameters in definition order") {
   const ExpressionMonitors m(kStates, kParams,
                              {{"r2", "x^2 + y^2", "model.monitors.r2"},
                               {"phase", "atan2(y, x)", "model.monitors.phase.expression"},
@@ -47,14 +47,14 @@ TEST_CASE("monitors evaluate expressions of the states and parameters, in defini
   CHECK(out[2] == doctest::Approx(2.5 * 0.3 - M_PI).epsilon(1e-15));
 }
 
-TEST_CASE("no monitors: an empty output" * doctest::test_suite("expression")) {
+TEST_CASE("no monitors give an empty output") {
   const ExpressionMonitors m(kStates, kParams, {});
   Eigen::VectorXd x = Eigen::VectorXd::Zero(2), p = Eigen::VectorXd::Zero(1), out(4);
   m.evaluate(x, p, out);
   CHECK(out.size() == 0);
 }
 
-TEST_CASE("a refused monitor names its key and the reason" * doctest::test_suite("expression")) {
+TEST_CASE("a refused monitor names its key and the reason") {
   struct Bad {
     MonitorDefinition def;
     int position;

@@ -81,7 +81,7 @@ void expect_bad(const clitest::Result& r, std::initializer_list<std::string> fra
 }
 }  // namespace
 
-TEST_CASE("user monitors: on the Hopf normal form's LCOs max r2 = mu and max xy = mu/2, in every output") {
+TEST_CASE("user monitors: on the Hopf normal form's LCOs max r2 = mu and max xy = mu/2 in every output") {
   Scratch s("user-monitors");
   s.write("hopf.toml", kHopf);
   const auto r = s.run("diagram hopf.toml --out run --quiet --no-plot");
@@ -181,7 +181,7 @@ TEST_CASE("user monitors: simulate tabulates them and settles r2 on mu") {
   CHECK_REL(j["settled"]["monitors"]["xy"]["max"].get<double>(), 0.125, 1e-6);
 }
 
-TEST_CASE("user monitors: a bad definition is one line naming the file, the key and the reason") {
+TEST_CASE("user monitors: a bad definition is one line naming the file and the key and the reason") {
   Scratch s("user-monitors-bad");
   const std::string mon = "[model.monitors]\nr2 = { expression = \"x^2 + y^2\", unit = \"m^2\" }\nxy = \"x*y\"\n";
   auto bad = [&](const std::string& name, const std::string& text, std::initializer_list<std::string> fragments) {
