@@ -1,4 +1,5 @@
-// `aerobif cfd`: see cmd_cfd.hpp. The case file is read by cfd_case.cpp; this runs it.
+// `aerobif cfd`: see cmd_cfd.hpp. The case file is read by input/cfd_case.cpp and the mesh spread over
+// the MPI ranks by campaigns/cfd_ranks.cpp; this runs it and writes its files.
 #include "aerobif/commands/cmd_cfd.hpp"
 
 #include <atomic>
@@ -17,6 +18,7 @@
 #include <sstream>
 #include <type_traits>
 
+#include "aerobif/campaigns/cfd_ranks.hpp"
 #include "aerobif/input/cfd_case.hpp"
 #include "aerobif/input/input_error.hpp"
 #include "aerobif/rundir/run_directory_lock.hpp"
@@ -66,25 +68,6 @@ json span_json(const cs::Forces& f) {
   return a;
 }
 
-/// Rank 0 gets the owned nodes of every rank in global order (ranks own ascending layer ranges).
-template <class T>
-std::vector<T> gather_owned(const std::vector<T>& local, const cs::Level& level) {
-  const auto* p = reinterpret_cast<const std::byte*>(local.data() + level.node_begin);
-  const std::vector<std::byte> all = cp::gather_to_root({p, std::size_t(level.node_end - level.node_begin) * sizeof(T)});
-  std::vector<T> out(all.size() / sizeof(T));
-  std::memcpy(out.data(), all.data(), all.size());
-  return out;
-}
-
-/// The span stations of all ranks on rank 0 (each layer is owned by one rank).
-void gather_span(cs::Forces& f) {
-  static_assert(std::is_trivially_copyable_v<cs::SpanStation>);
-  const auto* p = reinterpret_cast<const std::byte*>(f.span.data());
-  const std::vector<std::byte> all = cp::gather_to_root({p, f.span.size() * sizeof(cs::SpanStation)});
-  f.span.resize(all.size() / sizeof(cs::SpanStation));
-  std::memcpy(f.span.data(), all.data(), all.size());
-}
-
 /// Peak resident memory of this process (VmHWM) [bytes]; 0 where /proc is not there.
 double peak_memory_bytes() {
   std::ifstream in("/proc/self/status");
@@ -93,68 +76,6 @@ double peak_memory_bytes() {
   return 0;
 }
 
-/// A rank's part of the mesh: its layers plus `halo_depth` layers of each neighbour.
-struct RankPart {
-  static constexpr int halo_depth = 2;  // gradients and limiter of the nearest halo layer need the next one
-  std::vector<int> first;               // partition: layers first[r] .. first[r + 1] - 1 on rank r
-  std::optional<cm::LayerRangeMesh> range;
-  std::optional<cm::EdgeMesh> mesh;     // the part's mesh (only with more than one rank)
-  int send_below = 0, send_above = 0;   // owned layers copied into the neighbours' halos
-};
-
-/// A mesh error seen on some ranks only (each builds other layers; rank 0 also the whole mesh):
-/// all ranks stop together, each naming what it saw (rank 0's line is the one printed).
-void throw_if_any_rank_failed(const std::string& path, const std::string& error) {
-  if (cp::max_over_ranks(error.empty() ? 0.0 : 1.0) > 0)
-    throw InputError(path, "cfd.mesh", error.empty() ? "the mesh failed on another rank" : error);
-}
-
-/// The partition and this rank's part of the mesh (nothing to cut on one rank), built from the
-/// layout alone: a rank stacks only the layers it holds, so no rank but 0 (which writes the whole
-/// mesh's files) ever holds the whole mesh. Every rank checks every rank, so all refuse alike and
-/// none is left waiting for another.
-RankPart split_for_ranks(const std::string& path, const cm::MeshLayout& layout, int rank, int n_ranks) {
-  const std::vector<int> layer_begin = cm::layout_layer_begin(layout);
-  const int n_layers = int(layer_begin.size()) - 1;
-  RankPart part;
-  part.first = {0, n_layers};
-  if (n_ranks == 1) return part;
-  // Gmsh ran on every rank: the layer templates must be the same.
-  double h = 0;
-  for (const cm::Vec2& p : layout.layer.points) h += p.x() + 2 * p.y();
-  h += layout.layer.points.size();
-  if (cp::max_over_ranks(h) != -cp::max_over_ranks(-h))
-    throw InputError(path, "cfd.mesh", "the ranks built different meshes (Gmsh not deterministic here?)");
-  try {
-    part.first = cm::partition_layers(layer_begin, n_ranks);
-  } catch (const cm::MeshError& e) {
-    throw InputError(path, "cfd.mesh", fmt::format("{} on {} ranks", e.what(), n_ranks));
-  }
-  std::vector<cm::LayerRange> held(n_ranks);
-  for (int r = 0; r < n_ranks; ++r) held[r] = cm::held_layers(n_layers, layout.tip_layer, part.first, r, RankPart::halo_depth);
-  for (int r = 0; r < n_ranks; ++r) {
-    const int owned = part.first[r + 1] - part.first[r];
-    const int need = std::max({RankPart::halo_depth, r > 0 ? held[r - 1].last - part.first[r] : 0,
-                               r + 1 < n_ranks ? part.first[r + 1] - held[r + 1].first : 0});
-    if (owned < need)
-      throw InputError(path, "cfd.mesh",
-                       fmt::format("{} layers on {} ranks: rank {} gets {} layer(s), its neighbours' halos need at "
-                                   "least {} (use fewer ranks or more layers)",
-                                   n_layers, n_ranks, r, owned, need));
-  }
-  std::string error;
-  try {
-    part.range.emplace(cm::build_layer_range(layout, held[rank].first, held[rank].last));
-    part.mesh.emplace(part.range->topology, part.range->coordinates);
-  } catch (const cm::MeshError& e) {
-    error = e.what();
-  }
-  throw_if_any_rank_failed(path, error);
-  // What the neighbours hold of this rank's layers.
-  part.send_below = rank > 0 ? held[rank - 1].last - part.first[rank] : 0;
-  part.send_above = rank + 1 < n_ranks ? part.first[rank + 1] - held[rank + 1].first : 0;
-  return part;
-}
 
 int run_cfd_on_ranks(const CfdOptions& opt) {
   const int rank = cp::rank(), n_ranks = cp::size();
