@@ -162,6 +162,22 @@ TEST_CASE("user monitors: on the Hopf normal form's LCOs max r2 = mu and max xy 
   MESSAGE("verify " << uz << ": " << v["verdict"]["result"].get<std::string>() << ": "
                     << v["verdict"]["text"].get<std::string>());
   CHECK(v["verdict"]["result"] == "confirmed");
+
+  {  // A coarse mesh (ntst = 10): r2's swing on the orbit is its collocation error, ~1e-6 of μ, and
+     // comparing it with the simulation's (~1e-10) would say "mismatch". Not judged: nearly constant.
+    s.write("coarse.toml", replaced(kHopf, "at        = [0.25]", "at        = [0.25]\n[continuation.periodic]\nntst = 10"));
+    REQUIRE(s.run("diagram coarse.toml --out coarse --quiet --no-plot").code == 0);
+    const auto rc = s.run("verify coarse/" + uz + " --quiet --no-plot");
+    CAPTURE(rc.err);
+    REQUIRE(rc.code == 0);
+    const json vc = json::parse(clitest::slurp(s.dir / "coarse" / ("verify-" + uz) / "verify.json"));
+    const json& rel = vc["relative_difference"];
+    REQUIRE(rel["not_judged"].contains("r2"));
+    CHECK(rel["not_judged"]["r2"].get<std::string>().rfind("nearly constant on the orbit", 0) == 0);
+    CHECK(!rel["not_judged"].contains("xy"));
+    CHECK(rel["peak_to_peak"]["xy"].get<double>() <= 1e-3);
+    CHECK(vc["verdict"]["result"] == "confirmed");
+  }
 }
 
 TEST_CASE("user monitors: simulate tabulates them and settles r2 on mu") {

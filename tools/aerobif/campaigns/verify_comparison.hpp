@@ -27,10 +27,13 @@ struct Comparison {
 /// the values come from a stored orbit, NaN when only the linear interpolation was possible).
 double interpolation_uncertainty(const BranchValues& b, double chosen, double linear);
 
-/// The settled run against branch values. Judged: the period and the amplitudes of at least 1e-6
-/// of the largest state amplitude (smaller ones are at the noise level), whose interpolation
-/// between branch points is known to better than `tolerance` (the check cannot be sharper than the
-/// branch's own resolution at p).
+/// The settled run against branch values. Judged: the period; the state amplitudes of at least 1e-6
+/// of the largest state amplitude (smaller ones are at the noise level); the monitor amplitudes of
+/// at least 1e-9 of the monitor's value whose relative difference the states' agreement does not
+/// blur (agreement x value / amplitude <= `tolerance`: a monitor nearly constant on the orbit, such
+/// as x² + y² on a circle, cannot be compared by its peak-to-peak); and of those, the ones whose
+/// interpolation between branch points is known to better than `tolerance` (the check cannot be
+/// sharper than the branch's own resolution at p).
 Comparison compare(const RunOutput& r, const BranchValues& b, const Context& c, double tolerance);
 
 }  // namespace aerobif::verify

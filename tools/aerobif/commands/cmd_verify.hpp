@@ -35,7 +35,9 @@
 // period), consistent (an unstable branch point the simulation leaves; or a stable LCO at a p where
 // the equilibrium is stable too, which the perturbed equilibrium returns to), inconclusive (unstable orbit: neither start settles nor
 // leaves its neighbourhood, e.g. a torus past an NS point), incomplete (an integration failed).
-// Judged amplitudes: at least 1e-6 of the largest state amplitude, and, for an interpolated branch,
+// Judged amplitudes: a state's at least 1e-6 of the largest state amplitude; a monitor's at least
+// 1e-9 of its value and not so small against its value that the states' agreement blurs it (a
+// monitor nearly constant on the orbit, such as x² + y² on a circle); for an interpolated branch,
 // known to better than `tolerance` (|cubic − linear interpolation|); the others are reported only.
 //
 // Writes DIR (default RUN_DIR/verify-LABEL or RUN_DIR/verify-bID-pVALUE): history.csv (t, states,
