@@ -227,6 +227,8 @@ TEST_CASE("user monitors: a bad definition is one line naming the file and the k
   bad("unit-twice", replaced(kHopf, "xy = \"m^2\"", "r2 = \"m^2\""),
       {"unit-twice.toml: model.units.r2: the unit of monitor 'r2' is given twice"});
   bad("unit-empty", replaced(kHopf, "xy = \"m^2\"", "xy = \"\""), {"unit-empty.toml: model.units.xy: empty unit"});
+  bad("unit-empty-inline", replaced(kHopf, "unit = \"m^2\"", "unit = \"\""),
+      {"unit-empty-inline.toml: model.monitors.r2.unit: empty unit"});
   bad("builtin", "[model]\nbuiltin = \"hgw\"\n" + mon + "[continuation]\nparameter = \"V\"\nrange = [6.0, 24.0]\n",
       {"builtin.toml: model.monitors: unknown key"});
 }

@@ -139,7 +139,10 @@ ModelSpec read_model(const Reader& r, const toml::table& root) {
           if (!e) r.fail(key + ".expression", "missing (a monitor is an expression of the states and parameters)");
           mon.key = key + ".expression";
           mon.expression = r.string(*e, mon.key);
-          if (auto u = mt->get("unit")) mon.unit = r.string(*u, key + ".unit");
+          if (auto u = mt->get("unit")) {
+            mon.unit = r.string(*u, key + ".unit");
+            if (mon.unit.empty()) r.fail(key + ".unit", "empty unit (write \"-\" for a dimensionless quantity)");
+          }
         } else {
           mon.expression = r.string(v, key);
         }
