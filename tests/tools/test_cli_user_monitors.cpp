@@ -180,6 +180,32 @@ TEST_CASE("user monitors: on the Hopf normal form's LCOs max r2 = mu and max xy 
   }
 }
 
+TEST_CASE("user monitors: on the Brusselator's equilibria xy = b and da = 0") {
+  Scratch s("user-monitors-bru");
+  // The equilibrium is (x, y) = (a, b/a): the monitors xy = x*y and da = x - a are b and 0 along
+  // the whole branch (to the Newton tolerance, far below 1e-9).
+  s.write("bru.toml", replaced(clitest::kBrusselatorCase, "[continuation]",
+                               "[model.monitors]\nxy = \"x*y\"\nda = \"x - a\"\n[continuation]"));
+  const auto r = s.run("diagram bru.toml --out run --quiet --no-plot");
+  CAPTURE(r.err);
+  REQUIRE(r.code == 0);
+  const auto eq = read_csv(s.dir / "run/branches/1.csv");
+  REQUIRE(eq.count("xy") == 1);
+  REQUIRE(eq.at("b").size() >= 10);
+  for (std::size_t k = 0; k < eq.at("b").size(); ++k) {
+    CAPTURE(eq.at("b")[k]);
+    CHECK_REL(eq.at("xy")[k], eq.at("b")[k], 1e-9);
+    CHECK(std::abs(eq.at("da")[k]) <= 1e-9);
+  }
+  const json d = json::parse(clitest::slurp(s.dir / "run/diagram.json"));
+  CHECK(d["monitors"] == json({"da", "xy"}));  // a TOML table has no order: by name
+  CHECK(d["units"]["xy"] == "-");             // no unit given
+  for (const json& sp : d["branches"][0]["special"]) {
+    CAPTURE(sp["label"]);
+    CHECK_REL(sp["monitors"]["xy"].get<double>(), sp["p"].get<double>(), 1e-9);
+  }
+}
+
 TEST_CASE("user monitors: simulate tabulates them and settles r2 on mu") {
   Scratch s("user-monitors-simulate");
   // From r = 0.1 at mu = 0.25: r² → μ at the rate 2μ, e^(-2μt) ≈ 3e-14 after t = 62.8 (ten periods),
