@@ -1,0 +1,1 @@
+"""Figures drawn into a user's own matplotlib axes (one module per kind of run)."""

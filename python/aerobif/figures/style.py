@@ -1,0 +1,219 @@
+"""What every figure of the package shares: the markers of the point types, the line styles of
+stability, colours that do not repeat, labels that do not overlap, and saving to png/pdf/svg."""
+import math
+
+# One marker per special-point type (the legend has one entry per type drawn).
+POINT_STYLE = {
+    "HB": ("o", "Hopf (HB)"),
+    "LP": ("s", "fold (LP)"),
+    "BP": ("^", "branch point (BP)"),
+    "LPC": ("D", "fold of cycles (LPC)"),
+    "PD": ("v", "period doubling (PD)"),
+    "NS": ("p", "torus (NS)"),
+    "UZ": ("X", "user point (UZ)"),
+    "BT": ("s", "Bogdanov-Takens (BT)"),
+    "CP": ("^", "cusp (CP)"),
+    "GH": ("D", "generalised Hopf (GH)"),
+    "ZH": ("v", "zero-Hopf (ZH)"),
+    "HH": ("*", "double Hopf (HH)"),
+}
+NOT_DRAWN = {"EP"}  # end points: where the run stopped, not a property of the system
+
+UNKNOWN_COLOUR = "0.55"
+
+
+def point_marker(kind):
+    return POINT_STYLE.get(kind, ("o", kind))[0]
+
+
+def point_name(kind):
+    return POINT_STYLE.get(kind, ("o", kind))[1]
+
+
+def line_colours(n):
+    """n colours that do not repeat: tab10, then tab20's light shades, then a hue wheel."""
+    import matplotlib
+    base = list(matplotlib.colormaps["tab10"].colors)
+    if n <= 10:
+        return base[:n]
+    extra = [c for i, c in enumerate(matplotlib.colormaps["tab20"].colors) if i % 2 == 1]
+    cols = base + extra
+    if n <= len(cols):
+        return cols[:n]
+    hsv = matplotlib.colormaps["hsv"]
+    return cols + [hsv(k / (n - len(cols) + 1)) for k in range(n - len(cols))]
+
+
+def mode_style(i, n):
+    """(colour, linestyle) of line i of n: colours never repeat; past 10 the dash changes too."""
+    colours = line_colours(n)
+    dashes = ["-", "--", "-.", ":"]
+    return colours[i], dashes[(i // 10) % len(dashes)]
+
+
+def journal_rc():
+    """rcParams for figures a journal takes: readable sizes, real text in SVG and PDF."""
+    return {
+        "font.size": 9,
+        "axes.labelsize": 9,
+        "axes.titlesize": 9,
+        "legend.fontsize": 8,
+        "xtick.labelsize": 8,
+        "ytick.labelsize": 8,
+        "axes.linewidth": 0.8,
+        "lines.linewidth": 1.2,
+        "svg.fonttype": "none",  # text stays text in SVG
+        "pdf.fonttype": 42,  # TrueType in PDF: editable, no Type 3
+        "ps.fonttype": 42,
+        "savefig.bbox": "tight",
+        "savefig.pad_inches": 0.03,
+        "legend.frameon": True,
+        "legend.framealpha": 0.9,
+        "legend.edgecolor": "0.8",
+    }
+
+
+def apply_style():
+    import matplotlib
+    matplotlib.rcParams.update(journal_rc())
+
+
+def save(fig, stem, formats=("png", "svg"), dpi=200):
+    """Writes stem.png/.pdf/.svg; returns the paths."""
+    paths = []
+    for ext in formats:
+        path = f"{stem}.{ext}"
+        fig.savefig(path, dpi=dpi if ext == "png" else None)
+        paths.append(path)
+    return paths
+
+
+def _text_box(ax, text, fontsize):
+    """Size in display pixels (width, height) of `text` at `fontsize`, measured with the renderer."""
+    fig = ax.figure
+    t = ax.text(0, 0, text, fontsize=fontsize, transform=None)
+    try:
+        bb = t.get_window_extent(renderer=fig.canvas.get_renderer())
+        return bb.width, bb.height
+    finally:
+        t.remove()
+
+
+def _overlap(a, b, pad=1.0):
+    return not (a[2] + pad < b[0] or b[2] + pad < a[0] or a[3] + pad < b[1] or b[3] + pad < a[1])
+
+
+def place_labels(ax, points, fontsize=8, color="black", avoid=()):
+    """Labels next to points, none overlapping another or a marker, inside the axes; a label moved
+    away from its point gets a thin leader line.
+
+    points: [(x, y, text)] in data coordinates; avoid: further (x, y) to keep clear (markers).
+    Call after the axes' limits are final (it works in display coordinates).
+    """
+    if not points:
+        return []
+    fig = ax.figure
+    fig.canvas.draw_idle()
+    trans = ax.transData
+    px_per_pt = fig.dpi / 72.0
+    ax_box = ax.get_window_extent(renderer=fig.canvas.get_renderer())
+    marker_r = 4.0 * px_per_pt
+    # Boxes (x0, y0, x1, y1) in pixels, kept on the axes: a second call (an overlay) avoids the
+    # labels of the first.
+    taken = getattr(ax, "_aerobif_label_boxes", [])
+    ax._aerobif_label_boxes = taken
+    centres = getattr(ax, "_aerobif_marker_centres", [])  # every labelled or avoided marker
+    ax._aerobif_marker_centres = centres
+    for x, y in list(avoid) + [(p[0], p[1]) for p in points]:
+        if not (math.isfinite(x) and math.isfinite(y)):
+            continue
+        X, Y = trans.transform((x, y))
+        taken.append((X - marker_r, Y - marker_r, X + marker_r, Y + marker_r))
+        centres.append((X, Y))
+
+    def box_distance(box, X, Y):
+        dx = max(box[0] - X, 0.0, X - box[2])
+        dy = max(box[1] - Y, 0.0, Y - box[3])
+        return math.hypot(dx, dy)
+    # Points in order of x, so that neighbours are placed after each other.
+    order = sorted(range(len(points)), key=lambda i: (points[i][0], points[i][1]))
+    # Candidate offsets (points): ring by ring, right/up first.
+    rings = []
+    for r in (6, 12, 20, 30, 42, 56, 72):
+        for ang in (30, -30, 90, -90, 150, -150, 0, 180, 60, -60, 120, -120):
+            a = math.radians(ang)
+            rings.append((r * math.cos(a), r * math.sin(a), r))
+    out = []
+    for i in order:
+        x, y, text = points[i]
+        if not (math.isfinite(x) and math.isfinite(y)):
+            continue
+        X, Y = trans.transform((x, y))
+        w, h = _text_box(ax, text, fontsize)
+        best = None
+        for dx, dy, r in rings:
+            ox, oy = dx * px_per_pt, dy * px_per_pt
+            # Anchor the box on the side it is pushed to.
+            x0 = X + ox if dx > 0.1 else (X + ox - w if dx < -0.1 else X + ox - w / 2)
+            y0 = Y + oy if dy > 0.1 else (Y + oy - h if dy < -0.1 else Y + oy - h / 2)
+            box = (x0, y0, x0 + w, y0 + h)
+            inside = box[0] >= ax_box.x0 and box[2] <= ax_box.x1 and box[1] >= ax_box.y0 and box[3] <= ax_box.y1
+            if not inside or any(_overlap(box, t) for t in taken):
+                continue
+            # A label must read as its own point's: no other marker nearer to it.
+            own = box_distance(box, X, Y)
+            if any(box_distance(box, cx, cy) < own for cx, cy in centres if (cx - X) ** 2 + (cy - Y) ** 2 > 1.0):
+                continue
+            best = (box, dx, dy, r)
+            break
+        if best is None:  # crowded: the first candidate inside the axes, overlap accepted
+            dx, dy, r = rings[0]
+            ox, oy = dx * px_per_pt, dy * px_per_pt
+            best = ((X + ox, Y + oy, X + ox + w, Y + oy + h), dx, dy, r)
+        box, dx, dy, r = best
+        taken.append(box)
+        ha = "left" if dx > 0.1 else ("right" if dx < -0.1 else "center")
+        va = "bottom" if dy > 0.1 else ("top" if dy < -0.1 else "center")
+        arrow = dict(arrowstyle="-", lw=0.5, color="0.35", shrinkA=0, shrinkB=3) if r > 6 else None
+        out.append(ax.annotate(text, (x, y), xytext=(dx, dy), textcoords="offset points", fontsize=fontsize,
+                               ha=ha, va=va, color=color, arrowprops=arrow, zorder=6))
+    return out
+
+
+def add_legend_entry(ax, key, handle):
+    """Registers a legend entry once per axes (by key); `legend` draws them all."""
+    entries = getattr(ax, "_aerobif_legend", None)
+    if entries is None:
+        entries = {}
+        ax._aerobif_legend = entries
+    if key not in entries:
+        entries[key] = handle
+
+
+def legend(ax, **kw):
+    """The legend of the registered entries (in the order they were registered)."""
+    entries = getattr(ax, "_aerobif_legend", {})
+    if not entries:
+        return None
+    handles = list(entries.values())
+    kw.setdefault("loc", "best")
+    kw.setdefault("fontsize", 7.5)
+    kw.setdefault("handlelength", 2.4)
+    return ax.legend(handles=handles, labels=[h.get_label() for h in handles], **kw)
+
+
+def status_note(ax, run):
+    """A run that did not finish says so in the axes' corner."""
+    if run.status in ("partial", "running"):
+        ax.text(0.99, 0.01, f"{run.name}: {run.status} run", transform=ax.transAxes, ha="right", va="bottom",
+                fontsize=7, color="0.4")
+
+
+def set_limits(ax, xlim=None, ylim=None):
+    """Final axis limits (autoscaled first, so that labels placed after see them)."""
+    ax.relim()
+    ax.autoscale_view()
+    if xlim is not None:
+        ax.set_xlim(*xlim)
+    if ylim is not None:
+        ax.set_ylim(*ylim)

@@ -1,0 +1,25 @@
+#!/usr/bin/env python3
+"""A CFD run.
+
+usage: plot_cfd.py  residual history, C_L, Cp at span stations, span loading (cfd.png/.svg):RUN_DIR... [--stations L1,L2]
+       [--size W,H] [--dpi N] [--format png,pdf,svg] [--xlim LO,HI] [--ylim LO,HI] [--title T] [--out PATH]
+Several run directories of one kind: drawn over each other into RUN1/overlay.* (or --out).
+A thin caller of the Python package python/aerobif (aerobif.cli.main_cfd), which `aerobif` puts on
+PYTHONPATH; the source tree's python/ is the fallback. Exit codes: 0 drawn, 2 bad arguments or
+data, 4 matplotlib or pandas missing.
+"""
+import os
+import sys
+
+try:
+    from aerobif import cli
+except ImportError:
+    sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "python"))
+    try:
+        from aerobif import cli
+    except ImportError as e:
+        print(f"{e} (Debian: apt-get install python3-numpy python3-pandas python3-matplotlib)", file=sys.stderr)
+        sys.exit(4)
+
+if __name__ == "__main__":
+    sys.exit(cli.main_cfd())
