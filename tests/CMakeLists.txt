@@ -140,3 +140,13 @@ add_test(NAME "long: verify hgw-fig10-ar33 branch 2 at V = 22 m/s"
                  $<TARGET_FILE:aerobif> verify ${PROJECT_BINARY_DIR}/long-runs/hgw-fig10-ar33 --branch 2 --p 22 --no-plot)
 set_tests_properties("long: verify hgw-fig10-ar33 branch 2 at V = 22 m/s" PROPERTIES LABELS long TIMEOUT 3600
                      FIXTURES_REQUIRED long-diagram-hgw-fig10-ar33)
+
+# The Python package python/aerobif (issue 15 §3, §4) on real runs of the built aerobif, seconds:
+# the Brusselator's Hopf point and period from the loaded tables and orbits, SI <-> imperial, the
+# figures (labels clear of each other, V-g colours, PNG/PDF/SVG with text) and `aerobif plot` of
+# every kind of run and of an overlay. Needs /usr/bin/python3 with numpy, pandas, matplotlib.
+add_test(NAME "python: aerobif package loads real runs and draws their figures"
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python/test_aerobif_package.py
+                 $<TARGET_FILE:aerobif> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/python-package-runs)
+set_tests_properties("python: aerobif package loads real runs and draws their figures" PROPERTIES LABELS python
+                     TIMEOUT 300)

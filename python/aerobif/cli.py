@@ -163,7 +163,7 @@ def main_diagram(argv=None):
         for k, m in enumerate(measures):
             ax = axes[k][0]
             for r, c, lab in zip(runs, colours, labels):
-                plot_diagram(ax, r, measure=m, units=s.units, color=c, label=lab, legend=(r is runs[-1]),
+                plot_diagram(ax, r, measure=m, units=s.units, color=c, label=lab, legend=(r is runs[-1] and k == 0),
                              xlim=s.xlim, ylim=s.ylim if n == 1 else None)
             if k < n - 1:
                 ax.set_xlabel("")

@@ -44,13 +44,14 @@ def _stability_list(series):
 
 
 def plot_diagram(ax, run, measure=None, units=None, color=None, label=None, special=True, labels=True,
-                 legend=True, lco_colors=None, xlim=None, ylim=None):
+                 legend=True, lco_colors=None, xlim=None, ylim=None, branch_labels=True):
     """Draws `run`'s branches into `ax`.
 
     measure: a state, a monitor or "norm" (default the run's); units: "si" or "imperial"
     (default the run's); color: one colour for the whole run and `label` its legend entry (for
     overlays); special: mark the special points; labels: write their labels (placed for the
-    axes' limits: give xlim/ylim here rather than after).
+    axes' limits: give xlim/ylim here rather than after); branch_labels: name the LCO branches
+    on the figure.
     Returns ax.
     """
     from matplotlib.lines import Line2D
@@ -133,6 +134,18 @@ def plot_diagram(ax, run, measure=None, units=None, color=None, label=None, spec
                                           label=style.point_name(sp["type"])))
             marks.append((xv, yv, sp["label"]))
 
+    # The LCO branches named on the figure, beside their maximum curve (stable part preferred).
+    branch_marks = []
+    if labels and branch_labels:
+        for br in run.branches:
+            if not br.periodic or len(br.data) < 3:
+                continue
+            st = _stability_list(br.data["stable"])
+            rows = [i for i, v in enumerate(st) if v] or list(range(len(st)))
+            i = rows[int(0.6 * (len(rows) - 1))]
+            yv = br.measure(measure)[1][i] * fy
+            text = "LCO" if len(periodic_ids) == 1 else f"LCO from {br.source}"
+            branch_marks.append((br.data[run.parameter].iloc[i] * fx, yv, text))
     ax.set_xlabel(quantity_label(run.parameter, xunit))
     ax.set_ylabel(quantity_label(measure, yunit))
     ax.grid(True, alpha=0.25, lw=0.5)
@@ -140,7 +153,9 @@ def plot_diagram(ax, run, measure=None, units=None, color=None, label=None, spec
     if labels and marks:
         ax.figure.canvas.draw_idle()
         style.place_labels(ax, marks, color=color or "black")
+    if branch_marks:
+        style.place_labels(ax, branch_marks, color=color or "black", fontsize=8, italic=True)
     if legend:
-        style.legend(ax)
+        style.legend_above(ax)
     style.status_note(ax, run)
     return ax

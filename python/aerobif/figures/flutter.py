@@ -2,7 +2,7 @@
 
 g = 2 Re(lambda)/|lambda| (NASTRAN g = 2 zeta), g > 0 unstable. Each mode one line; colours never
 repeat (past ten modes the dash changes too). The damping axis shows the near-zero region (|g| up
-to 0.25 at most, whatever the overdamped roots do) and every g = 0 crossing is marked: filled where
+to 0.1 at most, whatever the overdamped roots do) and every g = 0 crossing is marked: filled where
 a mode goes unstable, open where it comes back; the flutter point is labelled with its speed.
 """
 import math
@@ -13,7 +13,7 @@ from .. import units as _units
 from . import style
 
 FIELD = {"v": "bending v", "w": "in-plane w", "phi": "torsion \u03c6"}
-G_SHOWN = 0.25  # |g| beyond which the damping axis is cut (12.5 % damping ratio)
+G_SHOWN = 0.1  # |g| beyond which the damping axis is cut (5 % damping ratio: past any structural damping)
 
 
 def _mode_label(run, mode):
@@ -65,6 +65,21 @@ def damping_limits(run, xlim_si=None):
     return lo - pad, hi + pad
 
 
+def frequency_limits(run):
+    """y-range of the V-f plot: the modes up to three times the flutter frequency (the lowest
+    five without flutter), so that the coalescing modes are not squeezed by far higher ones."""
+    top_of = run.vg.groupby("mode")["f"].max().dropna().sort_values()
+    if not len(top_of):
+        return 0.0, 1.0
+    if run.flutter and run.flutter.get("f_hz"):
+        kept = top_of[top_of <= 3.0 * run.flutter["f_hz"]]
+        top = kept.max() if len(kept) else top_of.iloc[0]
+        top = max(top, 1.2 * run.flutter["f_hz"])
+    else:
+        top = top_of.iloc[:5].max()
+    return 0.0, 1.1 * top
+
+
 def plot_vg(ax, run, units=None, label=None, run_style=None, legend=True, xlim=None, ylim=None):
     """Damping g against V for every mode; g = 0 crossings marked. Returns ax."""
     from matplotlib.lines import Line2D
@@ -86,7 +101,7 @@ def plot_vg(ax, run, units=None, label=None, run_style=None, legend=True, xlim=N
     if run.flutter:
         vf = run.flutter["V"] * fv
         marks.append((vf, 0.0, f"$V_F$ = {vf:.4g} {vu}"))
-    style.place_labels(ax, marks)
+    style.place_labels(ax, marks, boxed=True)
     ax.grid(True, alpha=0.25, lw=0.5)
     if legend:
         _legend(ax, run)
@@ -94,21 +109,19 @@ def plot_vg(ax, run, units=None, label=None, run_style=None, legend=True, xlim=N
 
 
 def plot_vf(ax, run, units=None, label=None, run_style=None, legend=True, xlim=None, ylim=None):
-    """Frequency f [Hz] against V for every mode; the flutter point marked. Returns ax."""
+    """Frequency f [Hz] against V for every mode (the range: frequency_limits); the flutter point
+    marked. Returns ax."""
     from matplotlib.lines import Line2D
     units = units or run.plot_units
     fv, vu = _lines(ax, run, "f", units, label, run_style, xlim)
     ax.set_ylabel("frequency f [Hz]")
-    if ylim:
-        ax.set_ylim(*ylim)
-    else:
-        ax.set_ylim(bottom=0.0)
+    ax.set_ylim(*(ylim or frequency_limits(run)))
     if run.flutter:
         vF, fF = run.flutter["V"] * fv, run.flutter.get("f_hz", run.doc.get("f_F_hz", math.nan))
         ax.plot([vF], [fF], "o", ms=6, mec="black", mfc="black", zorder=5)
         style.add_legend_entry(ax, ("flutter",), Line2D([], [], marker="o", ms=6, mec="black", mfc="black", ls="none",
                                                         label="flutter point"))
-        style.place_labels(ax, [(vF, fF, f"{fF:.4g} Hz at {vF:.4g} {vu}")])
+        style.place_labels(ax, [(vF, fF, f"{fF:.4g} Hz at {vF:.4g} {vu}")], boxed=True)
     ax.grid(True, alpha=0.25, lw=0.5)
     if legend:
         _legend(ax, run)

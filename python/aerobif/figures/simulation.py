@@ -16,29 +16,29 @@ def plot_simulation(ax, run, measure=None, units=None, color=None, label=None, x
     entry = run.settled_of(measure)
     window = entry.get("window") or [None, None]
     if window[0] is not None and window[1] is not None:
-        ax.axvspan(window[0], window[1], color="0.9", zorder=0, label=None if label else "settled window")
+        ax.axvspan(window[0], window[1], color="0.9", zorder=0)
         for key in ("min", "max"):
             if entry.get(key) is not None:
                 ax.axhline(_units.convert(entry[key], run.unit(measure), units)[0], color="0.45", lw=0.7, ls=":")
     ax.set_xlabel(_units.axis_label("t", run.unit("t")))
     ax.set_ylabel(quantity_label(measure, yunit))
     kind = run.settled.get("kind", "")
+    tu = run.unit("t")
     if kind == "periodic" and run.settled.get("period") is not None:
-        tu = run.unit("t")
-        ax.text(0.01, 0.99, f"settled: periodic, T = {run.settled['period']:.5g}" + (f" {tu}" if tu != "-" else ""),
-                transform=ax.transAxes, ha="left", va="top", fontsize=7.5,
-                bbox=dict(boxstyle="round,pad=0.2", fc="white", ec="0.8"))
-    elif kind:
-        ax.text(0.01, 0.99, f"settled: {kind}" + (f" ({run.settled['trend']})" if run.settled.get("trend") else ""),
-                transform=ax.transAxes, ha="left", va="top", fontsize=7.5,
-                bbox=dict(boxstyle="round,pad=0.2", fc="white", ec="0.8"))
+        text = f"settled: periodic, T = {run.settled['period']:.5g}" + (f" {tu}" if tu != "-" else "")
+    else:
+        text = f"settled: {kind}" + (f" ({run.settled['trend']})" if run.settled.get("trend") else "") if kind else ""
+    if text and window[0] is not None:
+        text += " (shaded: the window it is from)"
+    if text and not label:
+        ax.set_title(text, loc="left", fontsize=8)
     if xlim:
         ax.set_xlim(*xlim)
     if ylim:
         ax.set_ylim(*ylim)
     ax.grid(True, alpha=0.25, lw=0.5)
-    if label or (window[0] is not None):
-        ax.legend(loc="lower right")
+    if label:
+        ax.legend(loc="lower left", bbox_to_anchor=(0.0, 1.0), ncol=3, frameon=False, borderaxespad=0.2)
     return ax
 
 
@@ -62,5 +62,5 @@ def plot_phase(ax, run, states=None, units=None, color=None, label=None):
     ax.set_xlabel(quantity_label(a, ua))
     ax.set_ylabel(quantity_label(b, ub))
     ax.grid(True, alpha=0.25, lw=0.5)
-    ax.legend(loc="best")
+    ax.legend(loc="lower left", bbox_to_anchor=(0.0, 1.0), ncol=2, frameon=False, borderaxespad=0.2)
     return ax

@@ -65,6 +65,7 @@ def journal_rc():
         "svg.fonttype": "none",  # text stays text in SVG
         "pdf.fonttype": 42,  # TrueType in PDF: editable, no Type 3
         "ps.fonttype": 42,
+        "figure.constrained_layout.use": True,  # panels' labels never run into each other
         "savefig.bbox": "tight",
         "savefig.pad_inches": 0.03,
         "legend.frameon": True,
@@ -103,17 +104,18 @@ def _overlap(a, b, pad=1.0):
     return not (a[2] + pad < b[0] or b[2] + pad < a[0] or a[3] + pad < b[1] or b[3] + pad < a[1])
 
 
-def place_labels(ax, points, fontsize=8, color="black", avoid=()):
+def place_labels(ax, points, fontsize=8, color="black", avoid=(), boxed=False, italic=False):
     """Labels next to points, none overlapping another or a marker, inside the axes; a label moved
     away from its point gets a thin leader line.
 
     points: [(x, y, text)] in data coordinates; avoid: further (x, y) to keep clear (markers).
+    boxed: a white box behind each label (on a plot with many lines).
     Call after the axes' limits are final (it works in display coordinates).
     """
     if not points:
         return []
     fig = ax.figure
-    fig.canvas.draw_idle()
+    fig.canvas.draw()  # the layout (constrained or tight) settles the axes' size first
     trans = ax.transData
     px_per_pt = fig.dpi / 72.0
     ax_box = ax.get_window_extent(renderer=fig.canvas.get_renderer())
@@ -176,7 +178,9 @@ def place_labels(ax, points, fontsize=8, color="black", avoid=()):
         va = "bottom" if dy > 0.1 else ("top" if dy < -0.1 else "center")
         arrow = dict(arrowstyle="-", lw=0.5, color="0.35", shrinkA=0, shrinkB=3) if r > 6 else None
         out.append(ax.annotate(text, (x, y), xytext=(dx, dy), textcoords="offset points", fontsize=fontsize,
-                               ha=ha, va=va, color=color, arrowprops=arrow, zorder=6))
+                               ha=ha, va=va, color=color, arrowprops=arrow, zorder=6,
+                               fontstyle="italic" if italic else "normal",
+                               bbox=dict(boxstyle="round,pad=0.15", fc="white", ec="none", alpha=0.85) if boxed else None))
     return out
 
 
@@ -202,6 +206,12 @@ def legend(ax, **kw):
     return ax.legend(handles=handles, labels=[h.get_label() for h in handles], **kw)
 
 
+def legend_above(ax, ncol=3):
+    """The registered entries in columns above the axes: never over the data."""
+    return legend(ax, loc="lower left", bbox_to_anchor=(0.0, 1.01), ncol=ncol,
+                  borderaxespad=0.0, frameon=False, handlelength=2.2, columnspacing=1.0)
+
+
 def status_note(ax, run):
     """A run that did not finish says so in the axes' corner."""
     if run.status in ("partial", "running"):
@@ -217,3 +227,23 @@ def set_limits(ax, xlim=None, ylim=None):
         ax.set_xlim(*xlim)
     if ylim is not None:
         ax.set_ylim(*ylim)
+
+
+def power_scale(values):
+    """(scale, text) to show tiny or huge values as numbers near 1: scale = 10**-k and text
+    "×10^k" for the axis label (1, "" when 1e-3 <= max|v| < 1e4)."""
+    import numpy as np
+    v = np.abs(np.asarray(values, dtype=float))
+    v = v[np.isfinite(v)]
+    top = v.max() if len(v) else 0.0
+    if top == 0.0 or 1e-3 <= top < 1e4:
+        return 1.0, ""
+    k = int(np.floor(np.log10(top)))
+    return 10.0 ** -k, f"\u00d710$^{{{k}}}$"
+
+
+def scaled_label(name, unit, text):
+    """'y − equilibrium [×10^-5]' or with a unit '... [×10^-5 m]'."""
+    if not text:
+        return f"{name} [{unit}]" if unit and unit != "-" else name
+    return f"{name} [{text}" + (f" {unit}]" if unit and unit != "-" else "]")

@@ -154,6 +154,6 @@ def plot_sweep(ax, run, units=None, color=None, label=None, legend=True, envelop
         if family or label:  # a family fills the plane: the legend outside
             style.legend(ax, loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0.0)
         else:
-            style.legend(ax)
+            style.legend_above(ax, ncol=2)
     style.status_note(ax, run)
     return ax
