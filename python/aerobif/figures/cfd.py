@@ -18,7 +18,7 @@ def plot_cfd_residual(ax, run, label=None):
     ax.semilogy(h["iteration"], h["rho_l2"], lw=1.0, label=label)
     ax.set_xlabel("iteration")
     ax.set_ylabel("density residual (L2)")
-    ax.grid(True, alpha=0.25, which="both", lw=0.5)
+    ax.grid(True, alpha=0.25, which="major", lw=0.5)
     if label:
         ax.legend(loc="best")
     return ax
@@ -43,8 +43,12 @@ def plot_cfd_cl(ax, run, label=None):
 
 
 def stations_of(run, n=3):
-    """Up to n span stations (mesh layers) spread over the span: root, middle, tip."""
-    layers = sorted(run.surface_cp["layer"].unique()) if len(run.surface_cp) else []
+    """Up to n span stations (mesh layers) spread over the span: root, middle, tip. A layer with
+    more wall nodes than the others (the tip cap's) is not a section and is left out."""
+    if not len(run.surface_cp):
+        return []
+    counts = run.surface_cp.groupby("layer").size()
+    layers = sorted(counts[counts == int(counts.median())].index)
     if len(layers) <= n:
         return layers
     idx = np.linspace(0, len(layers) - 1, n).round().astype(int)
