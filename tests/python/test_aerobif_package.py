@@ -170,6 +170,54 @@ class OtherRuns(unittest.TestCase):
             aerobif.load(SCRATCH)
 
 
+class PlotTable(unittest.TestCase):
+    """The case file's [plot] table, read in C++ (tools/aerobif/input/plot_settings.cpp)."""
+
+    @classmethod
+    def setUpClass(cls):
+        with open(os.path.join(CASES, "brusselator.toml")) as f:
+            cls.case = f.read()  # ends with its [plot] table
+        assert cls.case.rstrip().splitlines()[-1].startswith("measure")
+
+    def write_case(self, name, extra):
+        path = os.path.join(SCRATCH, name)
+        with open(path, "w") as f:
+            f.write(self.case.rstrip() + "\n" + extra + "\n")
+        return name
+
+    def test_bad_values_are_exit_2_with_one_line_naming_the_key(self):
+        for extra, fragment in (("dpi = 10", "plot.dpi: expected an integer in [50, 2400]"),
+                                ('format = "gif"', "plot.format: 'gif': expected png, pdf or svg"),
+                                ("xlim = [3.0, 1.0]", "plot.xlim: empty range: need lo < hi"),
+                                ("size = [0.0, 4.0]", "plot.size: width and height must be > 0 (inches)"),
+                                ('units = "cgs"', 'plot.units: expected "si" or "imperial"'),
+                                ("colour = 1", "plot.colour: unknown key")):
+            with self.subTest(extra=extra):
+                name = self.write_case("bad-plot.toml", extra)
+                r = subprocess.run([BINARY, "diagram", name, "--out", "bad-plot", "--quiet", "--no-plot"], cwd=SCRATCH,
+                                   capture_output=True, text=True)
+                self.assertEqual(r.returncode, 2, r.stderr)
+                self.assertEqual(len(r.stderr.strip().splitlines()), 1, r.stderr)
+                self.assertIn(f"bad-plot.toml: {fragment}", r.stderr)
+
+    def test_the_table_reaches_the_manifest_and_the_figures(self):
+        name = self.write_case("pdf-plot.toml", 'format = ["pdf", "svg"]\nsize = [3.5, 2.5]\ndpi = 150\nxlim = [1.5, 3.0]')
+        aerobif_run("diagram", name, "--out", "pdf-run", "--quiet")
+        d = os.path.join(SCRATCH, "pdf-run")
+        self.assertTrue(os.path.exists(os.path.join(d, "diagram.pdf")))
+        self.assertTrue(os.path.exists(os.path.join(d, "diagram.svg")))
+        self.assertFalse(os.path.exists(os.path.join(d, "diagram.png")))
+        run = aerobif.load(d)
+        self.assertEqual(run.plot["format"], ["pdf", "svg"])
+        self.assertEqual(run.plot["xlim"], [1.5, 3.0])
+        self.assertEqual(run.plot["measure"], "y")
+        with open(os.path.join(d, "diagram.svg")) as f:
+            head = f.read(2000)
+        self.assertIn('width="', head)  # 3.5 in wide before the tight crop: at most 252 pt
+        width = float(head.split('width="', 1)[1].split("pt", 1)[0])
+        self.assertLessEqual(width, 3.5 * 72)
+
+
 def overlapping(texts):
     boxes = []
     for t in texts:

@@ -104,12 +104,13 @@ def _overlap(a, b, pad=1.0):
     return not (a[2] + pad < b[0] or b[2] + pad < a[0] or a[3] + pad < b[1] or b[3] + pad < a[1])
 
 
-def place_labels(ax, points, fontsize=8, color="black", avoid=(), boxed=False, italic=False):
+def place_labels(ax, points, fontsize=8, color="black", avoid=(), boxed=False, italic=False, avoid_lines=True):
     """Labels next to points, none overlapping another or a marker, inside the axes; a label moved
     away from its point gets a thin leader line.
 
     points: [(x, y, text)] in data coordinates; avoid: further (x, y) to keep clear (markers).
-    boxed: a white box behind each label (on a plot with many lines).
+    boxed: a white box behind each label (on a plot with many lines); avoid_lines: keep labels off
+    the drawn lines where a place is free (False for a label that names a line).
     Call after the axes' limits are final (it works in display coordinates).
     """
     if not points:
@@ -133,6 +134,32 @@ def place_labels(ax, points, fontsize=8, color="black", avoid=(), boxed=False, i
         taken.append((X - marker_r, Y - marker_r, X + marker_r, Y + marker_r))
         centres.append((X, Y))
 
+    # The drawn lines, as display points: a label is kept off them where it can be.
+    import numpy as np
+    pts = []
+    for line in ax.get_lines():
+        xy = line.get_xydata()
+        if len(xy) < 2 or line.get_linestyle() in ("None", "none", " ", ""):
+            continue
+        d = trans.transform(np.asarray(xy, dtype=float))
+        d = d[np.all(np.isfinite(d), axis=1)]
+        if len(d) < 2:
+            continue
+        # Points every ~3 px along each segment.
+        seg = np.diff(d, axis=0)
+        n = np.maximum(1, (np.hypot(seg[:, 0], seg[:, 1]) / 3.0).astype(int))
+        for (x0, y0), (sx, sy), k in zip(d[:-1], seg, n):
+            t = np.arange(k) / k
+            pts.append(np.column_stack([x0 + sx * t, y0 + sy * t]))
+    line_pts = np.concatenate(pts) if pts else np.zeros((0, 2))
+
+    def on_a_line(box):
+        if not len(line_pts):
+            return False
+        inside = ((line_pts[:, 0] >= box[0] - 1) & (line_pts[:, 0] <= box[2] + 1) &
+                  (line_pts[:, 1] >= box[1] - 1) & (line_pts[:, 1] <= box[3] + 1))
+        return bool(inside.any())
+
     def box_distance(box, X, Y):
         dx = max(box[0] - X, 0.0, X - box[2])
         dy = max(box[1] - Y, 0.0, Y - box[3])
@@ -153,18 +180,22 @@ def place_labels(ax, points, fontsize=8, color="black", avoid=(), boxed=False, i
         X, Y = trans.transform((x, y))
         w, h = _text_box(ax, text, fontsize)
         best = None
-        for dx, dy, r in rings:
+        passes = ([(True, c) for c in rings] if avoid_lines else []) + [(False, c) for c in rings]
+        for strict, (dx, dy, r) in passes:
             ox, oy = dx * px_per_pt, dy * px_per_pt
             # Anchor the box on the side it is pushed to.
             x0 = X + ox if dx > 0.1 else (X + ox - w if dx < -0.1 else X + ox - w / 2)
             y0 = Y + oy if dy > 0.1 else (Y + oy - h if dy < -0.1 else Y + oy - h / 2)
             box = (x0, y0, x0 + w, y0 + h)
             inside = box[0] >= ax_box.x0 and box[2] <= ax_box.x1 and box[1] >= ax_box.y0 and box[3] <= ax_box.y1
-            if not inside or any(_overlap(box, t) for t in taken):
+            if not inside or any(_overlap(box, t) for t in taken) or (strict and on_a_line(box)):
                 continue
             # A label must read as its own point's: no other marker nearer to it.
-            own = box_distance(box, X, Y)
-            if any(box_distance(box, cx, cy) < own for cx, cy in centres if (cx - X) ** 2 + (cy - Y) ** 2 > 1.0):
+            own = min(box_distance(box, X, Y), 1e300)
+            mx, my = 0.5 * (box[0] + box[2]), 0.5 * (box[1] + box[3])
+            own_c = math.hypot(mx - X, my - Y)
+            if any(box_distance(box, cx, cy) < own or math.hypot(mx - cx, my - cy) < own_c
+                   for cx, cy in centres if (cx - X) ** 2 + (cy - Y) ** 2 > 1.0):
                 continue
             best = (box, dx, dy, r)
             break
