@@ -238,9 +238,18 @@ def legend(ax, **kw):
 
 
 def legend_above(ax, ncol=3):
-    """The registered entries in columns above the axes: never over the data."""
-    return legend(ax, loc="lower left", bbox_to_anchor=(0.0, 1.01), ncol=ncol,
-                  borderaxespad=0.0, frameon=False, handlelength=2.2, columnspacing=1.0)
+    """The registered entries in columns above the axes: never over the data, and no wider than
+    the figure (fewer columns on a narrow one: the figure keeps the width the journal asks for)."""
+    fig = ax.figure
+    for n in range(ncol, 0, -1):
+        leg = legend(ax, loc="lower left", bbox_to_anchor=(0.0, 1.01), ncol=n,
+                     borderaxespad=0.0, frameon=False, handlelength=2.2, columnspacing=1.0)
+        if leg is None:
+            return None
+        renderer = fig.canvas.get_renderer()
+        if leg.get_window_extent(renderer).width <= 0.98 * fig.bbox.width or n == 1:
+            return leg
+    return leg
 
 
 def status_note(ax, run):
