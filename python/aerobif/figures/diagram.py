@@ -150,12 +150,12 @@ def plot_diagram(ax, run, measure=None, units=None, color=None, label=None, spec
     ax.set_ylabel(quantity_label(measure, yunit))
     ax.grid(True, alpha=0.25, lw=0.5)
     style.set_limits(ax, xlim, ylim)
+    if legend:  # before the labels: the layout makes room for it first
+        style.legend_above(ax)
     if labels and marks:
         ax.figure.canvas.draw_idle()
         style.place_labels(ax, marks, color=color or "black")
     if branch_marks:
         style.place_labels(ax, branch_marks, color=color or "black", fontsize=8, italic=True, avoid_lines=False)
-    if legend:
-        style.legend_above(ax)
     style.status_note(ax, run)
     return ax

@@ -101,10 +101,10 @@ def plot_vg(ax, run, units=None, label=None, run_style=None, legend=True, xlim=N
     if run.flutter:
         vf = run.flutter["V"] * fv
         marks.append((vf, 0.0, f"$V_F$ = {vf:.4g} {vu}"))
-    style.place_labels(ax, marks, boxed=True)
     ax.grid(True, alpha=0.25, lw=0.5)
-    if legend:
+    if legend:  # before the labels: the layout makes room for it first
         _legend(ax, run)
+    style.place_labels(ax, marks, boxed=True)
     return ax
 
 
@@ -121,8 +121,9 @@ def plot_vf(ax, run, units=None, label=None, run_style=None, legend=True, xlim=N
         ax.plot([vF], [fF], "o", ms=6, mec="black", mfc="black", zorder=5)
         style.add_legend_entry(ax, ("flutter",), Line2D([], [], marker="o", ms=6, mec="black", mfc="black", ls="none",
                                                         label="flutter point"))
-        style.place_labels(ax, [(vF, fF, f"{fF:.4g} Hz at {vF:.4g} {vu}")], boxed=True)
     ax.grid(True, alpha=0.25, lw=0.5)
-    if legend:
+    if legend:  # before the labels: the layout makes room for it first
         _legend(ax, run)
+    if run.flutter:
+        style.place_labels(ax, [(vF, fF, f"{fF:.4g} Hz at {vF:.4g} {vu}")], boxed=True)
     return ax

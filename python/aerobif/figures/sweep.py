@@ -149,11 +149,11 @@ def plot_sweep(ax, run, units=None, color=None, label=None, legend=True, envelop
     ax.set_ylabel(quantity_label(a, ua))
     ax.grid(True, alpha=0.25, lw=0.5)
     style.set_limits(ax, xlim or (b_lo * fb, b_hi * fb), ylim)
-    style.place_labels(ax, marks, color=color or "black")
-    if legend:
+    if legend:  # before the labels: the layout makes room for it first
         if family or label:  # a family fills the plane: the legend outside
             style.legend(ax, loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0.0)
         else:
             style.legend_above(ax, ncol=2)
+    style.place_labels(ax, marks, color=color or "black")
     style.status_note(ax, run)
     return ax
