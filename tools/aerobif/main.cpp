@@ -7,7 +7,7 @@
 //   aerobif optimize CASE.toml [--out DIR] [--set NAME=VALUE ...] [--quiet] [--no-plot]
 //   aerobif cfd CASE.toml [--out DIR] [--set cfd.KEY=VALUE ...] [--restart] [--quiet]
 //   aerobif list RUN_DIR
-//   aerobif plot RUN_DIR [--measure NAME] [--units si|imperial]
+//   aerobif plot RUN_DIR... [--measure NAME[,NAME]] [--units si|imperial] [--format png,pdf,svg] [--out PATH]
 // Exit codes (README "Exit codes"): 0 complete, 1 failed (an internal error, or a result file that
 // could not be written: the message names it), 2 bad input, 3 partial result (stopped early,
 // interrupted by SIGINT/SIGTERM/SIGHUP, or warnings that leave the answer incomplete).
@@ -178,8 +178,11 @@ int main(int argc, char** argv) {
   ls->add_option("run_dir", list_dir, "run directory")->required();
 
   PlotOptions plot;
-  auto* pl = app.add_subcommand("plot", "Redraw a run's diagram (diagram.png and diagram.svg), or a sweep's curves (sweep.png and sweep.svg)");
-  pl->add_option("run_dir", plot.run_dir, "run directory")->required();
+  auto* pl = app.add_subcommand("plot", "Redraw a run's figures (diagram, sweep, flutter V-g/V-f, simulation, verify, "
+                                       "optimize, cfd); several runs of one kind: drawn over each other");
+  pl->add_option("run_dir", plot.run_dirs, "run directory (several: an overlay, written to RUN1/overlay.*)")->required();
+  pl->add_option("--format", plot.format, "png, pdf, svg or a list (png,pdf); default the run's [plot] format");
+  pl->add_option("--out", plot.out, "where to write, without extension (default: in the run directory)");
   pl->add_option("--measure", plot.measure,
                  "plotted quantity: a state, a monitor, or 'norm' (default: the run's)");
   pl->add_option("--units", plot.units, "si | imperial (speeds in ft/s, lengths in ft)")

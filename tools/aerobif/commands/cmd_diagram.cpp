@@ -8,6 +8,7 @@
 #include "aerobif/input/input_error.hpp"
 #include "aerobif/campaigns/lco_runs.hpp"
 #include "aerobif/model_adapters/model_registry.hpp"
+#include "aerobif/input/plot_settings.hpp"
 #include "aerobif/rundir/plotting.hpp"
 #include "aerobif/rundir/progress.hpp"
 #include "aerobif/rundir/restart.hpp"
@@ -222,7 +223,7 @@ int run_diagram(const DiagramOptions& opt) {
     }
   }
   if (opt.plot) {
-    const std::string warn = run_plot_script("plot_diagram.py", {dir.path().string()});
+    const std::string warn = run_plot_script("plot_diagram.py", plot_script_args(dir.path().string(), spec.plot));
     if (!warn.empty()) {
       warnings.push_back(warn);
       fmt::print(stderr, "aerobif: warning: {}\n", warn);

@@ -15,6 +15,7 @@
 #include "aerobif/input/case_file.hpp"
 #include "aerobif/input/input_error.hpp"
 #include "aerobif/model_adapters/model_registry.hpp"
+#include "aerobif/input/plot_settings.hpp"
 #include "aerobif/rundir/plotting.hpp"
 #include "aerobif/rundir/run_directory_lock.hpp"
 #include "aerobif/version.hpp"
@@ -183,7 +184,7 @@ int run_flutter(const FlutterOptions& opt) {
                  dir.string());
   }
   if (opt.plot) {
-    const std::string warn = run_plot_script("plot_vg.py", {dir.string(), "--units", units});
+    const std::string warn = run_plot_script("plot_vg.py", plot_script_args(dir.string(), spec.plot, false, units));
     if (!warn.empty())
       fmt::print(stderr, "aerobif: warning: {}\n", warn);
     else if (!opt.quiet)

@@ -3,11 +3,15 @@
 #include <filesystem>
 #include <fmt/format.h>
 #include <fstream>
+#include <map>
+#include <optional>
+#include <toml++/toml.h>
 #include <nlohmann/json.hpp>
 
 #include "aerobif/rundir/diagram_shape.hpp"
 #include "aerobif/input/input_check.hpp"
 #include "aerobif/input/input_error.hpp"
+#include "aerobif/input/plot_settings.hpp"
 #include "aerobif/rundir/plotting.hpp"
 #include "aerobif/rundir/run_directory_lock.hpp"
 
@@ -107,48 +111,155 @@ int run_list(const std::string& run_dir) {
   return exit_ok;
 }
 
-int run_plot(const PlotOptions& opt) {
-  if (is_sweep(opt.run_dir)) {  // a sweep: the curves in the parameter plane
-    read_sweep(opt.run_dir);  // fail early, with a clear message, on a file of another shape
-    std::vector<std::string> args{opt.run_dir};
-    if (!opt.units.empty()) args.insert(args.end(), {"--units", opt.units});
-    const std::string warn = run_plot_script("plot_sweep.py", args);
-    if (!warn.empty()) {
-      fmt::print(stderr, "aerobif: {}\n", warn);
-      return exit_internal;
+namespace {
+
+/// What wrote a run directory, told by its result file; "" for none of them.
+std::string run_kind(const fs::path& dir) {
+  if (fs::exists(dir / "diagram.json")) return "diagram";
+  if (fs::exists(dir / "sweep.json")) return "sweep";
+  if (fs::exists(dir / "flutter.json")) return "flutter";
+  if (fs::exists(dir / "simulation.json")) return "simulate";
+  if (fs::exists(dir / "verify.json")) return "verify";
+  if (fs::exists(dir / "optimize.json")) return "optimize";
+  if (fs::exists(dir / "forces.json") || (fs::exists(dir / "case.toml") && fs::exists(dir / "history.csv")))
+    return "cfd";
+  return "";
+}
+
+struct KindFigure {
+  const char* script;                  ///< in tools/plot
+  std::vector<const char*> figures;    ///< file stems the script writes into the run directory
+};
+const KindFigure& figure_of(const std::string& kind) {
+  static const std::map<std::string, KindFigure> table{
+      {"diagram", {"plot_diagram.py", {"diagram"}}},      {"sweep", {"plot_sweep.py", {"sweep"}}},
+      {"flutter", {"plot_vg.py", {"vg", "vf"}}},          {"simulate", {"plot_simulation.py", {"simulation"}}},
+      {"verify", {"plot_verify.py", {"verify"}}},         {"optimize", {"plot_optimize.py", {"optimize"}}},
+      {"cfd", {"plot_cfd.py", {"cfd"}}}};
+  return table.at(kind);
+}
+
+/// The run's resolved [plot] table (manifest.toml, or case.toml of a CFD run), checked; none
+/// where the run has no such file (a flutter run: flutter.json says its units).
+std::optional<PlotSpec> run_plot_settings(const fs::path& dir) {
+  for (const char* name : {"manifest.toml", "case.toml"}) {
+    const fs::path path = dir / name;
+    if (!fs::exists(path)) continue;
+    check_input_file(path, path.string(), "-", kMaxRunFileBytes);
+    try {
+      const toml::table root = toml::parse_file(path.string());
+      return read_plot_settings(root.get("plot"), path.string());
+    } catch (const toml::parse_error& e) {
+      throw InputError(path.string(), "-", fmt::format("malformed TOML: {}", e.description()));
     }
-    fmt::print("{}\n", (fs::path(opt.run_dir) / "sweep.png").string());
-    return exit_ok;
   }
-  // Fail early, with a clear message, on a wrong directory, a file of another shape or an unknown
-  // --measure.
-  read_diagram(opt.run_dir, opt.measure);
+  return std::nullopt;
+}
+
+/// "a,b" -> {"a", "b"}.
+std::vector<std::string> split_commas(const std::string& s) {
+  std::vector<std::string> out;
+  std::size_t start = 0;
+  while (true) {
+    const auto comma = s.find(',', start);
+    out.push_back(s.substr(start, comma - start));
+    if (comma == std::string::npos) return out;
+    start = comma + 1;
+  }
+}
+
+/// Checks what the script will read, so that a wrong directory or measure is exit 2 with a clear
+/// message rather than a failed plot.
+void check_run(const std::string& run_dir, const std::string& kind, const PlotOptions& opt) {
+  if (kind.empty())
+    throw InputError(run_dir, "-", "not a run directory (no diagram.json, sweep.json, flutter.json, simulation.json, "
+                                   "verify.json, optimize.json nor a CFD run's forces.json)");
+  if (kind == "sweep") read_sweep(run_dir);
+  if (kind == "diagram") {
+    if (opt.measure.empty()) read_diagram(run_dir);
+    for (const auto& m : opt.measure.empty() ? std::vector<std::string>{} : split_commas(opt.measure))
+      read_diagram(run_dir, m);
+  }
+  if (!opt.orbit.empty() && kind != "diagram") throw InputError("--orbit", opt.orbit, "orbits are stored by diagram runs only");
+}
+
+int report(const std::string& warn) {
+  if (warn.empty()) return exit_ok;
+  fmt::print(stderr, "aerobif: {}\n", warn);
+  return exit_internal;
+}
+
+/// The files written for `stem` in `dir`, one per format.
+void print_written(const fs::path& dir_or_stem, const std::string& stem, const std::vector<std::string>& formats) {
+  for (const auto& f : formats)
+    fmt::print("{}\n", (stem.empty() ? fs::path(dir_or_stem.string() + "." + f) : dir_or_stem / (stem + "." + f)).string());
+}
+
+}  // namespace
+
+int run_plot(const PlotOptions& opt) {
+  if (opt.run_dirs.empty()) throw InputError("plot", "-", "no run directory given");
+  const std::string& first = opt.run_dirs.front();
+  const std::string kind = run_kind(first);
+  check_run(first, kind, opt);
+  for (std::size_t i = 1; i < opt.run_dirs.size(); ++i) {
+    const std::string k = run_kind(opt.run_dirs[i]);
+    check_run(opt.run_dirs[i], k, opt);
+    if (k != kind)
+      throw InputError(opt.run_dirs[i], "-", fmt::format("a {} run cannot be drawn over a {} run ({})", k, kind, first));
+  }
+  if (!opt.format.empty())
+    for (const auto& f : split_commas(opt.format))
+      if (f != "png" && f != "pdf" && f != "svg") throw InputError("--format", f, "expected png, pdf or svg");
+  const std::optional<PlotSpec> table = run_plot_settings(first);
+  PlotSpec spec = table.value_or(PlotSpec{});
+  if (!opt.units.empty()) spec.units = opt.units;
+  if (!opt.format.empty()) spec.formats = split_commas(opt.format);
+  if (!opt.measure.empty()) {
+    spec.measures = split_commas(opt.measure);
+    spec.measure = spec.measures.front();
+  }
+  const std::vector<std::string> formats = spec.formats.empty() ? std::vector<std::string>{"png", "svg"} : spec.formats;
+  // A diagram's measure is the run's own default unless the case or --measure says otherwise;
+  // a verification's, a sweep's and an optimisation's files say what they draw.
+  const bool with_measure = kind == "diagram" || kind == "simulate";
+
   if (!opt.orbit.empty()) {
     if (opt.measure == "norm")
       throw InputError("--measure", opt.measure, "not drawn with --orbit (give a state or a monitor)");
-    const fs::path orbit = fs::path(opt.run_dir) / "orbits" / (opt.orbit + ".csv");
-    if (!fs::exists(orbit))
-      throw InputError(opt.run_dir, opt.orbit, "no orbit stored for this label (orbits are kept for labelled points of LCO branches)");
-    check_input_file(orbit, orbit.string(), "-", kMaxRunFileBytes);
-    std::vector<std::string> args{opt.run_dir, opt.orbit};
-    if (!opt.measure.empty()) args.insert(args.end(), {"--measure", opt.measure});
-    const std::string warn = run_plot_script("plot_orbit.py", args);
-    if (!warn.empty()) {
-      fmt::print(stderr, "aerobif: {}\n", warn);
-      return exit_internal;
+    std::vector<std::string> args;
+    for (const auto& dir : opt.run_dirs) {
+      const fs::path orbit = fs::path(dir) / "orbits" / (opt.orbit + ".csv");
+      if (!fs::exists(orbit))
+        throw InputError(dir, opt.orbit, "no orbit stored for this label (orbits are kept for labelled points of LCO branches)");
+      check_input_file(orbit, orbit.string(), "-", kMaxRunFileBytes);
     }
-    fmt::print("{}\n", (fs::path(opt.run_dir) / ("orbit_" + opt.orbit + ".png")).string());
+    args = plot_script_args(first, spec, !opt.measure.empty());
+    args.insert(args.begin() + 1, opt.run_dirs.begin() + 1, opt.run_dirs.end());
+    args.push_back("--orbit=" + opt.orbit);
+    if (!opt.out.empty()) args.push_back("--out=" + opt.out);
+    if (const int code = report(run_plot_script("plot_orbit.py", args)); code != exit_ok) return code;
+    if (!opt.out.empty()) print_written(opt.out, "", formats);
+    else print_written(first, "orbit_" + opt.orbit, formats);
     return exit_ok;
   }
-  std::vector<std::string> args{opt.run_dir};
-  if (!opt.measure.empty()) args.insert(args.end(), {"--measure", opt.measure});
-  if (!opt.units.empty()) args.insert(args.end(), {"--units", opt.units});
-  const std::string warn = run_plot_script("plot_diagram.py", args);
-  if (!warn.empty()) {
-    fmt::print(stderr, "aerobif: {}\n", warn);
-    return exit_internal;
+  const KindFigure& fig = figure_of(kind);
+  std::vector<std::string> args = plot_script_args(first, spec, with_measure);
+  if (!table && opt.units.empty())  // no [plot] table: the run's own file says its units
+    std::erase_if(args, [](const std::string& a) { return a.rfind("--units=", 0) == 0; });
+  args.insert(args.begin() + 1, opt.run_dirs.begin() + 1, opt.run_dirs.end());  // overlays
+  const bool overlay = opt.run_dirs.size() > 1;
+  // Overlays go beside the first run unless --out says where (a run's own figure stays its own).
+  const std::string out = !opt.out.empty() ? opt.out : overlay ? (fs::path(first) / "overlay").string() : "";
+  if (!out.empty()) args.push_back("--out=" + out);
+  if (const int code = report(run_plot_script(fig.script, args)); code != exit_ok) return code;
+  if (out.empty()) {
+    for (const char* stem : fig.figures) print_written(first, stem, formats);
+  } else if (fig.figures.size() == 1) {
+    print_written(out, "", formats);
+  } else {
+    for (const char* stem : fig.figures) print_written(out + "-" + stem, "", formats);
   }
-  fmt::print("{}\n", (fs::path(opt.run_dir) / "diagram.png").string());
   return exit_ok;
 }
 

@@ -16,6 +16,7 @@
 #include "aerobif/campaigns/optimize_nlopt.hpp"
 #include "aerobif/campaigns/optimize_problem.hpp"
 #include "aerobif/rundir/output_files.hpp"
+#include "aerobif/input/plot_settings.hpp"
 #include "aerobif/rundir/plotting.hpp"
 #include "aerobif/rundir/progress.hpp"
 #include "aerobif/rundir/run_directory.hpp"
@@ -226,7 +227,7 @@ int run_optimize(const OptimizeOptions& opt) {
                  os.cost.empty() ? "" : fmt::format(", cost = {:.10g}", ev->cost), ev->feasible ? "" : " [infeasible]");
   }
   if (opt.plot) {
-    const std::string warn = run_plot_script("plot_optimize.py", {dir.string()});
+    const std::string warn = run_plot_script("plot_optimize.py", plot_script_args(dir.string(), spec.plot, false));
     if (!warn.empty()) fmt::print(stderr, "aerobif: warning: {}\n", warn);
     else if (!opt.quiet) fmt::print("  plot: {}\n", (dir / "optimize.png").string());
   }

@@ -22,6 +22,7 @@
 #include "aerobif/input/case_file.hpp"
 #include "aerobif/input/input_error.hpp"
 #include "aerobif/model_adapters/model_registry.hpp"
+#include "aerobif/input/plot_settings.hpp"
 #include "aerobif/rundir/plotting.hpp"
 #include "aerobif/rundir/progress.hpp"
 #include "aerobif/rundir/run_directory_lock.hpp"
@@ -259,10 +260,7 @@ void write_manifest(const fs::path& dir, const CaseSpec& spec, const ModelInstan
   if (sim.max_step > 0) st.insert("max_step", sim.max_step);
   st.insert("max_steps", sim.max_steps);
   root.insert("simulate", st);
-  toml::table plot;
-  plot.insert("measure", spec.plot.measure.empty() ? model.default_measure : spec.plot.measure);
-  plot.insert("units", spec.plot.units);
-  root.insert("plot", plot);
+  root.insert("plot", plot_settings_table(spec.plot, model.default_measure));
   std::ostringstream os;
   os << "# Resolved case written by aerobif " << version() << " on " << now_iso() << "\n";
   os << "# source: " << spec.path << "\n# command:";
@@ -461,7 +459,7 @@ int run_simulate(const SimulateOptions& opt) {
     }
   }
   if (opt.plot) {
-    const std::string warn = run_plot_script("plot_simulation.py", {dir.string()});
+    const std::string warn = run_plot_script("plot_simulation.py", plot_script_args(dir.string(), spec.plot));
     if (!warn.empty()) {
       warnings.push_back(warn);
       fmt::print(stderr, "aerobif: warning: {}\n", warn);

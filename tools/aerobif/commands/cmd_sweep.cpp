@@ -20,6 +20,7 @@
 #include "aerobif/input/input_error.hpp"
 #include "aerobif/model_adapters/model_registry.hpp"
 #include "aerobif/rundir/output_files.hpp"
+#include "aerobif/input/plot_settings.hpp"
 #include "aerobif/rundir/plotting.hpp"
 #include "aerobif/rundir/progress.hpp"
 #include "aerobif/rundir/run_directory_lock.hpp"
@@ -441,7 +442,7 @@ int run_sweep(const SweepOptions& opt) {
   for (const auto& m : job.members)
     for (const auto& c : m.curves) log << describe_curve(c, m) << '\n';
   if (opt.plot) {
-    const std::string warn = run_plot_script("plot_sweep.py", {job.dir.string()});
+    const std::string warn = run_plot_script("plot_sweep.py", plot_script_args(job.dir.string(), job.spec.plot, false));
     if (!warn.empty()) {
       warnings.push_back(warn);
       fmt::print(stderr, "aerobif: warning: {}\n", warn);

@@ -34,6 +34,7 @@
 #include "aerobif/input/input_check.hpp"
 #include "aerobif/input/input_error.hpp"
 #include "aerobif/model_adapters/model_registry.hpp"
+#include "aerobif/input/plot_settings.hpp"
 #include "aerobif/rundir/plotting.hpp"
 #include "aerobif/rundir/progress.hpp"
 #include "aerobif/rundir/run_directory_lock.hpp"
@@ -1744,7 +1745,7 @@ int run_verify(const VerifyOptions& opt) {
     fmt::print("  verdict: {}: {}\n", verdict, verdict_text);
   }
   if (opt.plot) {
-    const std::string warn = run_plot_script("plot_verify.py", {dir.string()});
+    const std::string warn = run_plot_script("plot_verify.py", plot_script_args(dir.string(), c.spec.plot, false));
     if (!warn.empty()) {
       warnings.push_back(warn);
       fmt::print(stderr, "aerobif: warning: {}\n", warn);

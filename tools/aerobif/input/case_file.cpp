@@ -10,6 +10,7 @@
 
 #include "aerobif/input/input_check.hpp"
 #include "aerobif/input/input_error.hpp"
+#include "aerobif/input/plot_settings.hpp"
 #include "aerobif/input/toml_set.hpp"
 
 namespace aerobif {
@@ -242,20 +243,6 @@ ContinuationSpec read_continuation(const Reader& r, const toml::table& root, Per
     read_periodic_steps(r, pt, per);
   }
   return c;
-}
-
-PlotSpec read_plot(const Reader& r, const toml::table& root) {
-  PlotSpec p;
-  const toml::node* node = root.get("plot");
-  if (!node) return p;
-  const toml::table& t = r.table(*node, "plot");
-  r.only_keys(t, "plot", {"measure", "units"});
-  if (auto v = t.get("measure")) p.measure = r.string(*v, "plot.measure");
-  if (auto v = t.get("units")) {
-    p.units = r.string(*v, "plot.units");
-    if (p.units != "si" && p.units != "imperial") r.fail("plot.units", "expected \"si\" or \"imperial\"");
-  }
-  return p;
 }
 
 // ---- [optimize] (aerobif optimize) -------------------------------------------------------------
@@ -543,7 +530,7 @@ CaseSpec read_case_file(const std::string& path, const std::vector<std::string>&
   spec.model = read_model(r, root);
   spec.has_continuation = use == CaseUse::diagram || use == CaseUse::sweep || root.get("continuation") != nullptr;
   if (spec.has_continuation) spec.continuation = read_continuation(r, root, spec.periodic);
-  spec.plot = read_plot(r, root);
+  spec.plot = read_plot_settings(root.get("plot"), path);  // [plot]: input/plot_settings.cpp
   spec.simulate = read_simulate(r, root, use == CaseUse::simulate);
   spec.flutter = read_flutter(r, root);  // [flutter]
   if (spec.has_continuation) spec.sweep = read_sweep(r, root, spec.continuation, use == CaseUse::sweep);  // [sweep]

@@ -14,6 +14,7 @@
 #include <cont/settings.hpp>
 
 #include "aerobif/campaigns/optimize_spec.hpp"
+#include "aerobif/input/plot_settings.hpp"
 
 namespace aerobif {
 
@@ -47,11 +48,7 @@ struct PeriodicSpec {
   std::optional<double> ds, ds_min, ds_max;
 };
 
-/// [plot]
-struct PlotSpec {
-  std::string measure;  ///< a state, a monitor or "norm"; "" = the model's default
-  std::string units = "si";
-};
+// [plot]: PlotSpec in plot_settings.hpp
 
 // ---- [simulate] (aerobif simulate) -------------------------------------------------------------
 /// [simulate]: direct time integration of the model with CVODE (`aerobif simulate`).

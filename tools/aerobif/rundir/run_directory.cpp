@@ -345,10 +345,7 @@ std::string resolved_case_text(const CaseSpec& spec, const ModelInstance& instan
   per.insert("range", toml::array{range.first, range.second});
   ct.insert("periodic", per);
   root.insert("continuation", ct);
-  toml::table plot;
-  plot.insert("measure", spec.plot.measure.empty() ? instance.default_measure : spec.plot.measure);
-  plot.insert("units", spec.plot.units);
-  root.insert("plot", plot);
+  root.insert("plot", plot_settings_table(spec.plot, instance.default_measure));
   std::ostringstream os;
   os << root;
   return os.str();
