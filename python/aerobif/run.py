@@ -21,6 +21,8 @@ import pandas as pd
 from . import units as _units
 
 KINDS = ("diagram", "sweep", "flutter", "simulate", "verify", "optimize", "cfd")
+# Words a run file may use for a periodic branch's kind (older and newer forms).
+PERIODIC_WORDS = {"periodic", "po", "lco", "cycle", "limit_cycle", "periodic_orbit"}
 
 
 class RunError(ValueError):
@@ -133,9 +135,7 @@ class Branch:
 
     def __init__(self, doc, run):
         self.id = doc["id"]
-        self.kind = doc.get("kind", "equilibrium")
-        if self.kind in ("po", "lco", "cycle"):
-            self.kind = "periodic"
+        self.kind = "periodic" if doc.get("kind", "equilibrium") in PERIODIC_WORDS else "equilibrium"
         self.source = doc.get("from", "")
         self.complete = doc.get("complete", True)
         self.stop_reason = doc.get("stop_reason", "")
@@ -298,8 +298,7 @@ class DiagramRun(Run):
     def _special_frame(self, branch_docs):
         rows = []
         for b in branch_docs:
-            kind = b.get("kind", "equilibrium")
-            kind = "periodic" if kind in ("po", "lco", "cycle", "periodic") else "equilibrium"
+            kind = "periodic" if b.get("kind", "equilibrium") in PERIODIC_WORDS else "equilibrium"
             for sp in b.get("special", []):
                 row = {"label": sp.get("label"), "type": sp.get("type"), "branch": b["id"], "branch_kind": kind}
                 row.update(_point_row(sp, self, kind))
@@ -357,23 +356,27 @@ class SweepRun(Run):
         else:
             self.members = [(None, {}, d.get("curves", []))]
         a, b = self.parameters
+        # The order of each point's "p" pair: the file may say it ("p_order"); else (p_a, p_b).
+        order = d.get("p_order") or d.get("p_names")
+        ia, ib = (order.index(a), order.index(b)) if isinstance(order, list) and a in order and b in order else (0, 1)
         curves, info, special = [], [], []
         for index, _set, cdocs in self.members:
             for c in cdocs:
                 pts = c.get("points", [])
+                ctype = c.get("type") or c.get("kind")
                 df = pd.DataFrame({
-                    a: [p["p"][0] for p in pts], b: [p["p"][1] for p in pts],
+                    a: [p["p"][ia] for p in pts], b: [p["p"][ib] for p in pts],
                     "l1": [p.get("l1", math.nan) if p.get("l1") is not None else math.nan for p in pts],
                     "stable_elsewhere": [p.get("stable_elsewhere") for p in pts],
                     "n_unstable_other": [p.get("n_unstable_other") for p in pts],
                 })
-                df["member"], df["curve"], df["type"] = index, c["id"], c.get("type")
+                df["member"], df["curve"], df["type"] = index, c["id"], ctype
                 curves.append(df)
-                info.append({"member": index, "id": c["id"], "type": c.get("type"), "from": c.get("from"),
+                info.append({"member": index, "id": c["id"], "type": ctype, "from": c.get("from"),
                              "closed": c.get("closed"), "complete": c.get("complete")})
                 for sp in c.get("special", []):
                     special.append({"label": sp.get("label"), "type": sp.get("type"), "member": index,
-                                    "curve": c["id"], a: sp["p"][0], b: sp["p"][1], "located": sp.get("located")})
+                                    "curve": c["id"], a: sp["p"][ia], b: sp["p"][ib], "located": sp.get("located")})
         self.curves = curves
         self.curve_info = pd.DataFrame(info)
         self.special = pd.DataFrame(special, columns=["label", "type", "member", "curve", a, b, "located"])
@@ -417,7 +420,7 @@ class FlutterRun(Run):
         if "mode" in self.modes and "dominant" in self.modes:
             dominant = dict(zip(self.modes["mode"], self.modes["dominant"]))
         if "mode" in wide.columns:  # long form
-            df = wide.rename(columns={"f_hz": "f"})
+            df = wide.rename(columns={"f_hz": "f", "f_Hz": "f", "omega_rad_s": "omega"})
             if "dominant" not in df and dominant:
                 df["dominant"] = df["mode"].map(dominant)
             return df

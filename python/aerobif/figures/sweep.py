@@ -42,7 +42,7 @@ def first_instability(run, member=None, n=800):
     (b_lo, b_hi) = run.ranges[1]
     segs = []
     for c in run.curves:
-        if c["type"].iloc[0] != "HB" or (member is not None and c["member"].iloc[0] != member):
+        if not len(c) or c["type"].iloc[0] != "HB" or (member is not None and c["member"].iloc[0] != member):
             continue
         pa, pb, se = c[a].to_numpy(), c[b].to_numpy(), c["stable_elsewhere"].to_numpy()
         for i in range(len(c) - 1):
