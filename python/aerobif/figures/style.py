@@ -121,13 +121,20 @@ def place_labels(ax, points, fontsize=8, color="black", avoid=(), boxed=False, i
     px_per_pt = fig.dpi / 72.0
     ax_box = ax.get_window_extent(renderer=fig.canvas.get_renderer())
     marker_r = 4.0 * px_per_pt
-    # Boxes (x0, y0, x1, y1) in pixels, kept on the axes: a second call (an overlay) avoids the
-    # labels of the first.
-    taken = getattr(ax, "_aerobif_label_boxes", [])
-    ax._aerobif_label_boxes = taken
-    centres = getattr(ax, "_aerobif_marker_centres", [])  # every labelled or avoided marker
-    ax._aerobif_marker_centres = centres
-    for x, y in list(avoid) + [(p[0], p[1]) for p in points]:
+    # The labels and markers of earlier calls (an overlay's first run) are kept on the axes as
+    # artists and data points, and measured again here: the layout may have moved them since.
+    earlier = getattr(ax, "_aerobif_labels", [])
+    ax._aerobif_labels = earlier
+    marker_xy = getattr(ax, "_aerobif_marker_xy", [])
+    ax._aerobif_marker_xy = marker_xy
+    marker_xy.extend([(x, y) for x, y in avoid] + [(p[0], p[1]) for p in points])
+    renderer = fig.canvas.get_renderer()
+    taken = []  # boxes (x0, y0, x1, y1) in pixels
+    for a in earlier:
+        bb = a.get_window_extent(renderer)
+        taken.append((bb.x0, bb.y0, bb.x1, bb.y1))
+    centres = []
+    for x, y in marker_xy:
         if not (math.isfinite(x) and math.isfinite(y)):
             continue
         X, Y = trans.transform((x, y))
@@ -212,6 +219,7 @@ def place_labels(ax, points, fontsize=8, color="black", avoid=(), boxed=False, i
                                ha=ha, va=va, color=color, arrowprops=arrow, zorder=6,
                                fontstyle="italic" if italic else "normal",
                                bbox=dict(boxstyle="round,pad=0.15", fc="white", ec="none", alpha=0.85) if boxed else None))
+    earlier.extend(out)
     return out
 
 
@@ -230,7 +238,9 @@ def legend(ax, **kw):
     entries = getattr(ax, "_aerobif_legend", {})
     if not entries:
         return None
-    handles = list(entries.values())
+    # The runs of an overlay first, then line styles and point types in the order drawn.
+    keys = sorted(entries, key=lambda k: 0 if isinstance(k, tuple) and k and k[0] == "run" else 1)
+    handles = [entries[k] for k in keys]
     kw.setdefault("loc", "best")
     kw.setdefault("fontsize", 7.5)
     kw.setdefault("handlelength", 2.4)
