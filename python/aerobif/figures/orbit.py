@@ -1,4 +1,6 @@
 """One orbit of a diagram run (orbits/LABEL.csv): the measure over one period, and a phase portrait."""
+from matplotlib.ticker import MaxNLocator
+
 from .. import units as _units
 from .diagram import quantity_label
 
@@ -48,6 +50,7 @@ def plot_orbit_phase(ax, run, point, columns=None, units=None, color=None, **lin
     xb, ub = _units.convert(orb[b].to_numpy(), run.unit(b), units)
     ax.plot(xa, xb, color=color, lw=1.4, **line)
     ax.set_xlabel(quantity_label(a, ua))
+    ax.xaxis.set_major_locator(MaxNLocator(5))  # a narrow panel: tick labels clear of each other
     ax.set_ylabel(quantity_label(b, ub))
     ax.grid(True, alpha=0.25, lw=0.5)
     return ax

@@ -1,5 +1,7 @@
 """A simulation (aerobif simulate): the time history of a measure with the settled window, and
 the phase portrait of two states (the settled cycle darker)."""
+from matplotlib.ticker import MaxNLocator
+
 from .. import units as _units
 from .diagram import quantity_label
 
@@ -60,6 +62,7 @@ def plot_phase(ax, run, states=None, units=None, color=None, label=None):
         ax.plot(xa[sel], xb[sel], lw=1.3, color=color or "C0", label=label or "settled cycle")
     ax.plot([xa[0]], [xb[0]], "o", ms=3.5, color="black", label=None if label else "start")
     ax.set_xlabel(quantity_label(a, ua))
+    ax.xaxis.set_major_locator(MaxNLocator(5))  # a narrow panel: tick labels clear of each other
     ax.set_ylabel(quantity_label(b, ub))
     ax.grid(True, alpha=0.25, lw=0.5)
     ax.legend(loc="lower left", bbox_to_anchor=(0.0, 1.0), ncol=2, frameon=False, borderaxespad=0.2)

@@ -5,6 +5,8 @@ import math
 
 import numpy as np
 
+from matplotlib.ticker import MaxNLocator
+
 from .. import units as _units
 from . import style
 from .diagram import QUANTITY_NAMES, quantity_label
@@ -92,6 +94,7 @@ def plot_verify_phase(ax, run, units=None):
     if eq.get(a) is not None and eq.get(b) is not None:
         ax.plot([(eq[a] - sa) * fa * ka], [(eq[b] - sb) * fb * kb], "x", ms=6, color="black", label="equilibrium")
     ax.set_xlabel(style.scaled_label(a if not about_eq else f"{a} \u2212 equilibrium", ua, ta))
+    ax.xaxis.set_major_locator(MaxNLocator(5))  # a narrow panel: tick labels clear of each other
     ax.set_ylabel(style.scaled_label(b if not about_eq else f"{b} \u2212 equilibrium", ub, tb))
     ax.ticklabel_format(useOffset=False)
     ax.grid(True, alpha=0.25, lw=0.5)
