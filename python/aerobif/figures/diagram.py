@@ -18,6 +18,8 @@ QUANTITY_NAMES = {
     "w_tip": "tip in-plane deflection w(L)",
     "phi_tip_deg": "tip twist \u03c6(L)",
     "V": "speed V",
+    "beta_eta": "stiffness ratio $\\beta_\\eta$",
+    "alpha0_deg": "root angle of attack $\\alpha_0$",
     "norm": "|u|",
 }
 

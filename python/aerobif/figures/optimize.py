@@ -29,7 +29,8 @@ def plot_optimize(axes, run, units=None, label=None, colour_offset=0):
     def scatter(ax, ys, colour):
         ax.plot(k, ys, "-", color=colour, lw=0.8, alpha=0.5)
         ax.plot(k[ok & feas], ys[ok & feas], "o", ms=4, color=colour, label=f"{prefix}feasible")
-        ax.plot(k[ok & ~feas], ys[ok & ~feas], "o", ms=4, color=colour, mfc="none", label=f"{prefix}infeasible")
+        if (ok & ~feas).any():  # a legend entry only for what is drawn
+            ax.plot(k[ok & ~feas], ys[ok & ~feas], "o", ms=4, color=colour, mfc="none", label=f"{prefix}infeasible")
         for kk in k[~ok]:
             ax.axvline(kk, color="tab:red", lw=0.6, ls=":")
 
@@ -73,7 +74,7 @@ def plot_optimize(axes, run, units=None, label=None, colour_offset=0):
     if run.doc.get("supercritical") and run.doc.get("l1_max", 0.0) != 0.0:
         ax.axhline(run.doc["l1_max"], color="0.4", ls="--", lw=1, label=f"l1_max {run.doc['l1_max']:.3g}")
         ax.legend(loc="best")
-    ax.set_ylabel("first Lyapunov coefficient l1 (< 0 supercritical)")
+    ax.set_ylabel("Lyapunov coefficient $l_1$ (< 0: supercritical)")
     ax.set_xlabel("evaluation")
     for a in np.ravel(axes):
         a.grid(True, alpha=0.25, lw=0.5)

@@ -239,7 +239,7 @@ def legend(ax, **kw):
     if not entries:
         return None
     # The runs of an overlay first, then line styles and point types in the order drawn.
-    keys = sorted(entries, key=lambda k: 0 if isinstance(k, tuple) and k and k[0] == "run" else 1)
+    keys = sorted(entries, key=lambda k: 0 if isinstance(k, tuple) and k and k[0] in ("run", "member") else 1)
     handles = [entries[k] for k in keys]
     kw.setdefault("loc", "best")
     kw.setdefault("fontsize", 7.5)

@@ -137,14 +137,17 @@ def plot_sweep(ax, run, units=None, color=None, label=None, legend=True, envelop
                 break
         else:
             merged.append([x, y, p["type"], [p["label"]], p["member"]])
-    marks = []
-    for x, y, typ, labels, _member in merged:
+    # In a family, a point and its label in its member's colour (GH4 of one member beside GH5 of another).
+    member_colour = {index: (color or colours[k % len(colours)]) if (family or color) else "black"
+                     for k, (index, _v, _c) in enumerate(run.members)}
+    marks = {}
+    for x, y, typ, labels, member in merged:
         mk = style.point_marker(typ)
-        ax.plot([x], [y], marker=mk, ms=6.5 if mk != "*" else 9, mec=color or "black", mfc="white", mew=1.1,
-                ls="none", zorder=5)
+        ax.plot([x], [y], marker=mk, ms=6.5 if mk != "*" else 9, mec=member_colour.get(member, "black"), mfc="white",
+                mew=1.1, ls="none", zorder=5)
         style.add_legend_entry(ax, ("point", typ), Line2D([], [], marker=mk, ms=6, mec="black", mfc="white",
                                                           mew=1.1, ls="none", label=style.point_name(typ)))
-        marks.append((x, y, " = ".join(labels)))
+        marks.setdefault(member, []).append((x, y, " = ".join(labels)))
     ax.set_xlabel(quantity_label(b, ub))
     ax.set_ylabel(quantity_label(a, ua))
     ax.grid(True, alpha=0.25, lw=0.5)
@@ -154,6 +157,7 @@ def plot_sweep(ax, run, units=None, color=None, label=None, legend=True, envelop
             style.legend(ax, loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0.0)
         else:
             style.legend_above(ax, ncol=2)
-    style.place_labels(ax, marks, color=color or "black")
+    for member, pts in marks.items():
+        style.place_labels(ax, pts, color=member_colour.get(member, "black"))
     style.status_note(ax, run)
     return ax
