@@ -303,6 +303,12 @@ class Figures(unittest.TestCase):
             for f in files:
                 self.assertIn(os.path.join(run, f), r.stdout)
                 self.assertTrue(os.path.exists(os.path.join(SCRATCH, run, f)))
+        r = subprocess.run([BINARY, "plot", "sim", "--measure", "zz"], cwd=SCRATCH, capture_output=True, text=True)
+        self.assertEqual(r.returncode, 2)
+        self.assertIn("--measure: zz: unknown measure (known: x, y)", r.stderr)
+        r = subprocess.run([BINARY, "plot", "bru", "goland"], cwd=SCRATCH, capture_output=True, text=True)
+        self.assertEqual(r.returncode, 2)
+        self.assertIn("a flutter run cannot be drawn over a diagram run", r.stderr)
         aerobif_run("diagram", os.path.join(CASES, "brusselator.toml"), "--out", "bru2", "--quiet", "--no-plot",
                     "--set", "model.parameters.a=1.2")
         r = aerobif_run("plot", "bru", "bru2", "--format", "pdf")

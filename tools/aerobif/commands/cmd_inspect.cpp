@@ -1,5 +1,6 @@
 #include "aerobif/commands/cmd_inspect.hpp"
 
+#include <algorithm>
 #include <filesystem>
 #include <fmt/format.h>
 #include <fstream>
@@ -179,6 +180,26 @@ void check_run(const std::string& run_dir, const std::string& kind, const PlotOp
     if (opt.measure.empty()) read_diagram(run_dir);
     for (const auto& m : opt.measure.empty() ? std::vector<std::string>{} : split_commas(opt.measure))
       read_diagram(run_dir, m);
+  }
+  if ((kind == "simulate" || kind == "verify") && !opt.measure.empty()) {
+    // The quantities the run's time histories have: its states and monitors.
+    const fs::path path = fs::path(run_dir) / (kind == "simulate" ? "simulation.json" : "verify.json");
+    check_input_file(path, path.string(), "-", kMaxRunFileBytes);
+    std::ifstream in(path);
+    const nlohmann::json doc = nlohmann::json::parse(in, nullptr, false);
+    if (doc.is_discarded() || !doc.is_object()) throw InputError(path.string(), "-", "unreadable JSON");
+    std::vector<std::string> known;
+    for (const char* key : {"states", "monitors"})
+      if (doc.contains(key) && doc[key].is_array())
+        for (const auto& n : doc[key])
+          if (n.is_string()) known.push_back(n.get<std::string>());
+    for (const auto& m : split_commas(opt.measure))
+      if (std::find(known.begin(), known.end(), m) == known.end()) {
+        std::sort(known.begin(), known.end());
+        std::string list;
+        for (const auto& k : known) list += (list.empty() ? "" : ", ") + k;
+        throw InputError("--measure", m, fmt::format("unknown measure (known: {})", list));
+      }
   }
   if (!opt.orbit.empty() && kind != "diagram") throw InputError("--orbit", opt.orbit, "orbits are stored by diagram runs only");
 }
