@@ -324,8 +324,12 @@ class DiagramRun(Run):
             if extra is not None and "label" in extra:
                 extra = extra.drop_duplicates("label").set_index("label")
                 for col in extra.columns:
-                    if col not in df.columns and col not in ("row", "bracket_lo", "bracket_hi"):
-                        df[col] = df["label"].map(extra[col])
+                    if col in ("row", "bracket_lo", "bracket_hi", "kind", "branch", "type", self.parameter):
+                        continue
+                    values = df["label"].map(extra[col])
+                    # New columns (participation shares, reason), and gaps of known ones filled
+                    # (the period at a Hopf point, 2 pi / omega, is in the CSV only).
+                    df[col] = values if col not in df.columns else df[col].where(df[col].notna(), values)
         return df
 
 

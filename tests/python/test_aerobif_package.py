@@ -80,6 +80,7 @@ class BrusselatorDiagram(unittest.TestCase):
         self.assertLess(rel(hb["b"], 2.0), 1e-8)  # located by bisection to the engine's tolerance
         self.assertLess(rel(hb["omega"], 1.0), 1e-8)  # omega = a
         self.assertLess(hb["l1"], 0.0)  # supercritical
+        self.assertLess(rel(hb["period"], 2 * math.pi), 1e-8)  # special_points.csv: 2 pi / omega
 
     def test_equilibrium_branch_is_x_a_y_b_over_a(self):
         eq = self.diagram.branch(1)
