@@ -134,11 +134,11 @@ def plot_diagram(ax, run, measure=None, units=None, color=None, label=None, spec
             style.add_legend_entry(ax, ("point", sp["type"]),
                                    Line2D([], [], marker=mk, ms=6, mec="black", mfc="white", mew=1.1, ls="none",
                                           label=style.point_name(sp["type"])))
-            marks.append((xv, yv, sp["label"]))
+            marks.append((xv, yv, sp["label"], style.LABEL_PRIORITY.get(sp["type"], 2)))
 
     # The LCO branches named on the figure, beside their maximum curve (stable part preferred).
     branch_marks = []
-    if labels and branch_labels:
+    if labels and branch_labels and len(periodic_ids) <= 2:  # more: the legend's colours name them
         for br in run.branches:
             if not br.periodic or len(br.data) < 3:
                 continue

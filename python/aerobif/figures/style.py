@@ -17,7 +17,9 @@ POINT_STYLE = {
     "ZH": ("v", "zero-Hopf (ZH)"),
     "HH": ("*", "double Hopf (HH)"),
 }
-NOT_DRAWN = {"EP"}  # end points: where the run stopped, not a property of the system
+NOT_DRAWN = {"EP"}
+# Which labels are placed first where space is short: flutter (HB) and folds before the rest.
+LABEL_PRIORITY = {"HB": 0, "LP": 1, "LPC": 1, "BT": 0, "GH": 0, "HH": 0, "ZH": 0, "CP": 0, "PD": 2, "NS": 2, "BP": 2, "UZ": 3}  # end points: where the run stopped, not a property of the system
 
 UNKNOWN_COLOUR = "0.55"
 
@@ -108,10 +110,13 @@ def place_labels(ax, points, fontsize=8, color="black", avoid=(), boxed=False, i
     """Labels next to points, none overlapping another or a marker, inside the axes; a label moved
     away from its point gets a thin leader line.
 
-    points: [(x, y, text)] in data coordinates; avoid: further (x, y) to keep clear (markers).
+    points: [(x, y, text)] or [(x, y, text, priority)] in data coordinates (priority 0 placed
+    first); avoid: further (x, y) to keep clear (markers).
     boxed: a white box behind each label (on a plot with many lines); avoid_lines: keep labels off
     the drawn lines where a place is free (False for a label that names a line).
-    Call after the axes' limits are final (it works in display coordinates).
+    A label with no free place within 115 pt is left out and named in a note in the axes' corner
+    (zoom in with xlim/ylim to label it). Call after the axes' limits are final (it works in
+    display coordinates).
     """
     if not points:
         return []
@@ -171,45 +176,71 @@ def place_labels(ax, points, fontsize=8, color="black", avoid=(), boxed=False, i
         dx = max(box[0] - X, 0.0, X - box[2])
         dy = max(box[1] - Y, 0.0, Y - box[3])
         return math.hypot(dx, dy)
-    # Points in order of x, so that neighbours are placed after each other.
-    order = sorted(range(len(points)), key=lambda i: (points[i][0], points[i][1]))
-    # Candidate offsets (points): ring by ring, right/up first.
-    rings = []
-    for r in (6, 12, 20, 30, 42, 56, 72):
-        for ang in (30, -30, 90, -90, 150, -150, 0, 180, 60, -60, 120, -120):
-            a = math.radians(ang)
-            rings.append((r * math.cos(a), r * math.sin(a), r))
-    out = []
-    for i in order:
-        x, y, text = points[i]
+    # Points whose markers sit on each other (closer than half a marker) share one label: "LPC1, NS1".
+    merged = []
+    for p in points:
+        x, y, text = p[0], p[1], p[2]
+        prio = p[3] if len(p) > 3 else 0
         if not (math.isfinite(x) and math.isfinite(y)):
             continue
         X, Y = trans.transform((x, y))
-        w, h = _text_box(ax, text, fontsize)
-        best = None
-        passes = ([(True, c) for c in rings] if avoid_lines else []) + [(False, c) for c in rings]
-        for strict, (dx, dy, r) in passes:
-            ox, oy = dx * px_per_pt, dy * px_per_pt
-            # Anchor the box on the side it is pushed to.
-            x0 = X + ox if dx > 0.1 else (X + ox - w if dx < -0.1 else X + ox - w / 2)
-            y0 = Y + oy if dy > 0.1 else (Y + oy - h if dy < -0.1 else Y + oy - h / 2)
-            box = (x0, y0, x0 + w, y0 + h)
-            inside = box[0] >= ax_box.x0 and box[2] <= ax_box.x1 and box[1] >= ax_box.y0 and box[3] <= ax_box.y1
-            if not inside or any(_overlap(box, t) for t in taken) or (strict and on_a_line(box)):
-                continue
-            # A label must read as its own point's: no other marker nearer to it.
-            own = min(box_distance(box, X, Y), 1e300)
-            mx, my = 0.5 * (box[0] + box[2]), 0.5 * (box[1] + box[3])
-            own_c = math.hypot(mx - X, my - Y)
-            if any(box_distance(box, cx, cy) < own or math.hypot(mx - cx, my - cy) < own_c
-                   for cx, cy in centres if (cx - X) ** 2 + (cy - Y) ** 2 > 1.0):
-                continue
-            best = (box, dx, dy, r)
-            break
-        if best is None:  # crowded: the first candidate inside the axes, overlap accepted
-            dx, dy, r = rings[0]
-            ox, oy = dx * px_per_pt, dy * px_per_pt
-            best = ((X + ox, Y + oy, X + ox + w, Y + oy + h), dx, dy, r)
+        for m in merged:
+            if math.hypot(m[3] - X, m[4] - Y) < 0.6 * marker_r:
+                m[2] = f"{m[2]}, {text}"
+                m[5] = min(m[5], prio)
+                break
+        else:
+            merged.append([x, y, text, X, Y, prio])
+    points = [(m[0], m[1], m[2], m[5]) for m in merged]
+    # The most important first (priority, e.g. Hopf points before tori), then in order of x, so that
+    # neighbours are placed after each other.
+    order = sorted(range(len(points)), key=lambda i: (points[i][3], points[i][0], points[i][1]))
+    # Candidate offsets (points): ring by ring, right/up first.
+    rings = []
+    for r in (6, 12, 20, 30, 42, 56, 72, 92, 115):
+        for ang in (30, -30, 90, -90, 150, -150, 0, 180, 60, -60, 120, -120):
+            a = math.radians(ang)
+            rings.append((r * math.cos(a), r * math.sin(a), r))
+    out, skipped = [], []
+    for i in order:
+        x, y, text = points[i][:3]
+        if not (math.isfinite(x) and math.isfinite(y)):
+            continue
+        X, Y = trans.transform((x, y))
+        names = text.split(", ")
+        # A shared label that does not fit is tried as its first name and a count: "HB1 (+2)".
+        for text in [text] + ([f"{names[0]} (+{len(names) - 1})"] if len(names) > 1 else []):
+            w, h = _text_box(ax, text, fontsize)
+            best = None
+            # Off the lines when a place is near (42 pt); else near, over a line, rather than far away.
+            passes = ([(True, c) for c in rings if c[2] <= 42] if avoid_lines else []) + [(False, c) for c in rings]
+            for strict, (dx, dy, r) in passes:
+                ox, oy = dx * px_per_pt, dy * px_per_pt
+                # Anchor the box on the side it is pushed to.
+                x0 = X + ox if dx > 0.1 else (X + ox - w if dx < -0.1 else X + ox - w / 2)
+                y0 = Y + oy if dy > 0.1 else (Y + oy - h if dy < -0.1 else Y + oy - h / 2)
+                box = (x0, y0, x0 + w, y0 + h)
+                inside = box[0] >= ax_box.x0 and box[2] <= ax_box.x1 and box[1] >= ax_box.y0 and box[3] <= ax_box.y1
+                if not inside or any(_overlap(box, t) for t in taken) or (strict and on_a_line(box)):
+                    continue
+                # A label must read as its own point's: no other marker nearer to it (farther out a
+                # leader line says whose it is).
+                if r > 12:
+                    best = (box, dx, dy, r)
+                    break
+                own = min(box_distance(box, X, Y), 1e300)
+                mx, my = 0.5 * (box[0] + box[2]), 0.5 * (box[1] + box[3])
+                own_c = math.hypot(mx - X, my - Y)
+                if any(box_distance(box, cx, cy) < own or math.hypot(mx - cx, my - cy) < own_c
+                       for cx, cy in centres if math.hypot(cx - X, cy - Y) >= 0.6 * marker_r):
+                    continue
+                best = (box, dx, dy, r)
+                break
+            if best is not None:
+                break
+        if best is None:  # no free place: left out rather than written over another label
+            skipped.append(", ".join(names))
+            continue
         box, dx, dy, r = best
         taken.append(box)
         ha = "left" if dx > 0.1 else ("right" if dx < -0.1 else "center")
@@ -220,6 +251,18 @@ def place_labels(ax, points, fontsize=8, color="black", avoid=(), boxed=False, i
                                fontstyle="italic" if italic else "normal",
                                bbox=dict(boxstyle="round,pad=0.15", fc="white", ec="none", alpha=0.85) if boxed else None))
     earlier.extend(out)
+    if skipped:  # the reader is told, once per axes, which labels did not fit
+        left = getattr(ax, "_aerobif_skipped", [])
+        ax._aerobif_skipped = left + skipped
+        note = getattr(ax, "_aerobif_skipped_note", None)
+        if note is not None:
+            note.remove()
+        names = ax._aerobif_skipped
+        shown = ", ".join(names[:8]) + (f" and {len(names) - 8} more" if len(names) > 8 else "")
+        note = ax.text(0.01, 0.99, f"not labelled (crowded): {shown}", transform=ax.transAxes,
+                       ha="left", va="top", fontsize=6.5, color="0.35", zorder=7, clip_on=True)
+        note.set_in_layout(False)  # a note inside the axes never resizes them
+        ax._aerobif_skipped_note = note
     return out
 
 
