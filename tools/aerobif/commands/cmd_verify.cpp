@@ -18,6 +18,7 @@
 #include "aerobif/campaigns/verify_report.hpp"
 #include "aerobif/campaigns/verify_verdict.hpp"
 #include "aerobif/input/input_error.hpp"
+#include "aerobif/input/plot_settings.hpp"
 #include "aerobif/rundir/output_files.hpp"
 #include "aerobif/rundir/plotting.hpp"
 #include "aerobif/rundir/progress.hpp"
@@ -171,7 +172,7 @@ int run_verify(const VerifyOptions& opt) {
     fmt::print("  verdict: {}: {}\n", verdict, verdict_text);
   }
   if (opt.plot) {
-    const std::string warn = run_plot_script("plot_verify.py", {dir.string()});
+    const std::string warn = run_plot_script("plot_verify.py", plot_script_args(dir.string(), c.spec.plot, false));
     if (!warn.empty()) {
       warnings.push_back(warn);
       fmt::print(stderr, "aerobif: warning: {}\n", warn);
