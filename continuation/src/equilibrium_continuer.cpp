@@ -52,7 +52,7 @@ BranchStart start_from_guess(const EquilibriumProblem& prob, const Vec& u_guess,
   start.y = y;
   if (!branch_tangent(prob, y, e, start.t))
     throw StartError("start: no tangent to the branch (singular bordered Jacobian)");
-  if (start.t[n] < 0) start.t = -start.t;
+  if ((start.t[n] < 0) != (s.ds < 0)) start.t = -start.t;
   return start;
 }
 

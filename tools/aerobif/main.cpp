@@ -55,7 +55,8 @@ int main(int argc, char** argv) {
                  "(e.g. continuation.ds=0.01); repeatable");
   dg->add_option("--from", diagram.from,
                  "restart from a labelled point of an earlier run, RUN_DIR/LABEL (e.g. runs/hgw-fig7a/HB1: "
-                 "its LCO branch; LPC1: that LCO branch both ways; UZ1 on equilibria: both ways)");
+                 "its LCO branch; LPC1: that LCO branch both ways; UZ1 on equilibria: both ways), or from "
+                 "the settled cycle of a run directory of `aerobif simulate` (SIM_RUN: its LCO branch both ways)");
   const char* force_help = "replace same-named files in a directory that shows no sign of an earlier aerobif run";
   dg->add_flag("--force", diagram.force, force_help);
   dg->add_flag("--quiet,-q", diagram.quiet, "no progress and no summary on the terminal");

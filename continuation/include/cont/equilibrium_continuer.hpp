@@ -29,7 +29,8 @@ struct BranchStart {
   PointType start_type = PointType::EP;
 };
 
-/// Corrects `u_guess` at p = params[free] by Newton and orients the tangent towards +p.
+/// Corrects `u_guess` at p = params[free] by Newton and orients the tangent towards +p, or
+/// towards −p when s.ds < 0 (a run down from the top of the range).
 /// Throws StartError when Newton fails or ∂f/∂u is singular there.
 BranchStart start_from_guess(const EquilibriumProblem& prob, const Vec& u_guess,
                              const Settings& s);

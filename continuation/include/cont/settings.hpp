@@ -13,7 +13,9 @@ struct Detect {
 };
 
 struct Settings {
-  double ds = 0.01;       ///< initial pseudo-arclength step [DS]; its sign is ignored: runs go towards p_max
+  /// Initial pseudo-arclength step [DS]. Its sign is the direction of a start from a guess
+  /// (start_from_guess): > 0 towards p_max, < 0 towards p_min (AUTO's DS < 0); the step size is |ds|.
+  double ds = 0.01;
   double ds_min = 1e-8;   ///< smallest step before the run stops [DSMIN]
   double ds_max = 0.1;    ///< largest step [DSMAX]
   int max_points = 500;   ///< points per branch [NMX]

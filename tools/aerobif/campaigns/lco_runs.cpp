@@ -78,6 +78,81 @@ std::vector<HopfSeed> hopf_seeds(const std::vector<cont::Branch>& eq) {
 }
 
 namespace {
+/// An orbit is resolved when its trivial multiplier (exactly 1) comes out within this of 1 and
+/// its period changes by less than this (relative) when the mesh is refined: a tenth of the
+/// multipliers' own trust limit (PeriodicSettings::multiplier_error_limit = 1e-3).
+constexpr double kResolvedError = 1e-4;
+/// The accuracy the suggested NTST aims at (the same figures), well inside the trust limit.
+constexpr double kSuggestedError = 1e-6;
+
+/// The orbit on the mesh with every interval halved, corrected at its own p (the pseudo-arclength
+/// row with tangent (0, 0, 1) fixes p), with its multipliers; false if Newton fails there.
+bool refined(const cont::po::PeriodicProblem& prob, const cont::po::PeriodicSettings& ps, const cont::po::Orbit& o,
+             cont::po::Orbit& fine, cont::po::FloquetResult& fl) {
+  const int N = o.intervals();
+  cont::Vec mesh(2 * N + 1);
+  for (int j = 0; j < N; ++j) {
+    mesh[2 * j] = o.mesh[j];
+    mesh[2 * j + 1] = 0.5 * (o.mesh[j] + o.mesh[j + 1]);
+  }
+  mesh[2 * N] = 1.0;
+  fine = cont::po::remesh(o, prob.scheme(), mesh);
+  cont::po::Orbit along_p = fine;
+  along_p.U.setZero();
+  along_p.T = 0.0;
+  along_p.p = 1.0;
+  const cont::po::Orbit guess = fine;
+  if (!prob.correct(fine, guess, guess, along_p, ps.corrector).converged) return false;
+  cont::po::Orbit tangent;
+  return prob.tangent_and_floquet(fine, fine, along_p, tangent, fl) && fl.ok;
+}
+
+/// §5 of issue 15: a warning when the branch's orbits are not resolved by the mesh, from two
+/// figures at its worst point (largest trivial-multiplier error): that error itself, and the
+/// relative change of the period on the mesh refined twice (an error estimate of the period,
+/// Richardson). The suggested NTST scales the mesh by (error/1e-6)^(1/k), k the order measured
+/// between the two meshes (the error's decrease per halving), else the collocation's 2·NCOL
+/// (superconvergence at the mesh points); rounded up to a multiple of 10.
+void check_resolution(const cont::po::PeriodicProblem& prob, const cont::po::PeriodicSettings& ps,
+                      const std::string& pname, const std::string& unit, cont::po::PeriodicBranch& br) {
+  const cont::po::PeriodicPoint* worst = nullptr;
+  for (const auto& pt : br.points)
+    if (pt.floquet.ok && pt.orbit.T > 0 && (pt.orbit.U.rowwise().maxCoeff() - pt.orbit.U.rowwise().minCoeff()).maxCoeff() > 0 &&
+        (!worst || pt.floquet.trivial_error > worst->floquet.trivial_error))
+      worst = &pt;
+  if (!worst) return;
+  const cont::po::Orbit& o = worst->orbit;
+  const double e_mult = worst->floquet.trivial_error;
+  // Only where the multiplier says so is the refinement paid for (one Newton and one Floquet
+  // computation on 2·NTST intervals); its period change is then the second figure.
+  if (e_mult <= kResolvedError) return;
+  cont::po::Orbit fine;
+  cont::po::FloquetResult fl;
+  const bool ok = refined(prob, ps, o, fine, fl);
+  const double e_period = ok ? std::abs(fine.T - o.T) / std::abs(fine.T) : std::nan("");
+  const int N = o.intervals();
+  double order = 2.0 * o.m;
+  std::string how = fmt::format("order 2·NCOL = {} assumed", 2 * o.m);
+  if (ok && fl.trivial_error > 0 && fl.trivial_error < e_mult) {
+    const double k = std::log2(e_mult / fl.trivial_error);
+    if (k >= 1.0) {
+      order = std::min(k, 2.0 * o.m);
+      how = fmt::format("order {:.2g} measured from NTST = {} to {}", k, N, 2 * N);
+    }
+  }
+  const double e = std::max(e_mult, std::isfinite(e_period) ? e_period : 0.0);
+  const double factor = std::pow(e / kSuggestedError, 1.0 / order);
+  const int suggested = std::min(100000, std::max(N + 1, static_cast<int>(10 * std::ceil(N * factor / 10.0))));
+  br.warnings.push_back(fmt::format(
+      "the orbits are not resolved by the mesh (NTST = {}, NCOL = {}): at {} = {:.10g}{} the trivial multiplier is off "
+      "1 by {:.3g}{} (above {:g}), so stability, PD, NS and BP are unreliable; set continuation.periodic.ntst = {} "
+      "({})",
+      N, o.m, pname, o.p, unit == "-" ? "" : " " + unit, e_mult,
+      std::isfinite(e_period) ? fmt::format(" and the period changes by {:.2g} (relative) on the mesh halved", e_period)
+                              : std::string(" (the mesh halved did not converge)"),
+      kResolvedError, suggested, how));
+}
+
 /// Follows one periodic branch to its end, reporting as it goes; errors end the branch.
 cont::po::PeriodicBranch follow(cont::po::PeriodicContinuer& run, const LcoObserver& observer) {
   std::size_t reported = 0;
@@ -142,6 +217,8 @@ std::vector<cont::po::PeriodicBranch> run_lco_branches(const ModelInstance& mode
     }
     cont::po::PeriodicContinuer run(prob, ps, labels, std::move(start), id++);
     out.push_back(follow(run, observer));
+    check_resolution(prob, ps, model.param_names[static_cast<std::size_t>(free)],
+                     model.unit_of(model.param_names[static_cast<std::size_t>(free)]), out.back());
     if (observer.on_branch_done) observer.on_branch_done(out.back());
     if (observer.interrupted && observer.interrupted()) break;
     if (w.depth < 1)
@@ -157,7 +234,8 @@ std::vector<cont::po::PeriodicBranch> run_lco_from_orbit(const ModelInstance& mo
                                                          const std::string& label,
                                                          cont::PointType type,
                                                          cont::Labeler& labels, int first_id,
-                                                         const LcoObserver& observer) {
+                                                         const LcoObserver& observer,
+                                                         bool label_first_row) {
   std::vector<cont::po::PeriodicBranch> out;
   cont::po::PeriodicSettings ps = periodic_settings(spec, orbit.T);
   ps.ncol = orbit.m;
@@ -175,6 +253,8 @@ std::vector<cont::po::PeriodicBranch> run_lco_from_orbit(const ModelInstance& mo
     throw std::runtime_error("no tangent at the saved orbit " + label + " (singular collocation system)");
   int id = first_id;
   for (double dir : {1.0, -1.0}) {
+    // Both ways, or only the one [continuation.periodic] names (direction or the sign of ds).
+    if (spec.periodic.direction != 0 && dir != spec.periodic.direction) continue;
     cont::po::PeriodicStart st;
     st.orbit = orbit;
     st.tangent = tangent;
@@ -183,10 +263,12 @@ std::vector<cont::po::PeriodicBranch> run_lco_from_orbit(const ModelInstance& mo
     st.tangent.p *= dir;
     st.reference = orbit;
     st.from = label;
-    st.start_label = label;
-    st.start_type = type;
+    st.start_label = label_first_row ? label : "";
+    st.start_type = label_first_row ? type : cont::PointType::EP;
     cont::po::PeriodicContinuer run(prob, ps, labels, st, id++);
     out.push_back(follow(run, observer));
+    check_resolution(prob, ps, model.param_names[static_cast<std::size_t>(free)],
+                     model.unit_of(model.param_names[static_cast<std::size_t>(free)]), out.back());
     if (observer.on_branch_done) observer.on_branch_done(out.back());
     if (observer.interrupted && observer.interrupted()) return out;
   }
@@ -195,6 +277,8 @@ std::vector<cont::po::PeriodicBranch> run_lco_from_orbit(const ModelInstance& mo
     try {
       cont::po::PeriodicContinuer run(prob, ps, labels, cont::po::start_from_period_doubling(prob, orbit, label), id++);
       out.push_back(follow(run, observer));
+      check_resolution(prob, ps, model.param_names[static_cast<std::size_t>(free)],
+                     model.unit_of(model.param_names[static_cast<std::size_t>(free)]), out.back());
       if (observer.on_branch_done) observer.on_branch_done(out.back());
     } catch (const std::runtime_error&) {
       // no multiplier near −1 at the saved orbit: nothing to switch onto

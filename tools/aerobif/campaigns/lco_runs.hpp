@@ -53,13 +53,16 @@ std::vector<cont::po::PeriodicBranch> run_lco_branches(const ModelInstance& mode
                                                        cont::Labeler& labels, int first_id,
                                                        const LcoObserver& observer);
 
-/// Periodic branches from a saved orbit, in both directions of its tangent.
+/// Periodic branches from a saved orbit, in both directions of its tangent (or the one
+/// [continuation.periodic] direction names). `label` is the branches' `from` and, with
+/// `label_first_row`, the first row's label and `type` its type.
 std::vector<cont::po::PeriodicBranch> run_lco_from_orbit(const ModelInstance& model, int free,
                                                          const CaseSpec& spec,
                                                          const cont::po::Orbit& orbit,
                                                          const std::string& label,
                                                          cont::PointType type,
                                                          cont::Labeler& labels, int first_id,
-                                                         const LcoObserver& observer);
+                                                         const LcoObserver& observer,
+                                                         bool label_first_row = true);
 
 }  // namespace aerobif

@@ -6,6 +6,7 @@
 
 #include "aerobif/input/case_file.hpp"
 #include "aerobif/input/input_error.hpp"
+#include "aerobif/campaigns/lco_from_simulation.hpp"
 #include "aerobif/campaigns/lco_runs.hpp"
 #include "aerobif/model_adapters/model_registry.hpp"
 #include "aerobif/rundir/plotting.hpp"
@@ -20,11 +21,41 @@ namespace {
 /// The equilibrium continuer's stop reason at its point budget (it marks that end complete).
 constexpr const char* kMaxPointsReached = "max_points reached";
 
-std::string describe(const cont::SpecialPoint& sp, const std::string& pname, int branch,
+/// How the terminal shows the continuation parameter, periods, ω and l1: in the units the case
+/// asks for ([plot] units = "imperial": speeds in ft/s, lengths in ft, like the plots), with the
+/// model's units table for the rest. Built-in models are in seconds; user models have no time
+/// unit, shown as [t].
+struct SummaryUnits {
+  double p_factor = 1.0;  ///< shown p = p_factor · p (SI)
+  std::string p_unit;     ///< "" when dimensionless
+  std::string time;       ///< "s", or "[t]" for a user model
+  SummaryUnits(const ModelInstance& model, const std::string& pname, const std::string& plot_units) {
+    constexpr double kFt = 0.3048;  // m per ft
+    const std::string si = model.unit_of(pname);
+    p_unit = si == "-" ? "" : si;
+    if (plot_units == "imperial" && (si == "m/s" || si == "m")) {
+      p_factor = 1.0 / kFt;
+      p_unit = si == "m/s" ? "ft/s" : "ft";
+    }
+    time = model.kind == "user" ? "[t]" : "s";
+  }
+  std::string p(double v) const { return fmt::format("{:.10g}{}", p_factor * v, p_unit.empty() ? "" : " " + p_unit); }
+};
+
+/// The bracket width of a point whose location did not converge, in the shown units.
+std::string not_converged_tag(const cont::Interval& bracket, const SummaryUnits& units) {
+  const double w = std::abs(bracket.hi - bracket.lo);
+  return std::isfinite(w) && w > 0 ? fmt::format(" [location not converged: within {:.2g}{}]", units.p_factor * w,
+                                                 units.p_unit.empty() ? "" : " " + units.p_unit)
+                                   : " [location not converged]";
+}
+
+std::string describe(const cont::SpecialPoint& sp, const std::string& pname, int branch, const SummaryUnits& units,
                      const ModelInstance* model = nullptr) {
-  std::string s = fmt::format("{:<5} branch {:<2} {} = {:<14.10g}", sp.label, branch, pname, sp.point.p);
+  std::string s = fmt::format("{:<5} branch {:<2} {} = {:<18}", sp.label, branch, pname, units.p(sp.point.p));
   if (sp.type == cont::PointType::HB)
-    s += fmt::format(" omega = {:<11.7g} l1 = {:<11.4g} {}", sp.omega, sp.first_lyapunov, sp.criticality);
+    s += fmt::format(" omega = {:.7g} rad/{} l1 = {:.4g} 1/{} {}", sp.omega, units.time, sp.first_lyapunov, units.time,
+                     sp.criticality);
   // Which mode goes unstable: the model's description of the critical eigenvector (for the wing,
   // the shares of out-of-plane, in-plane and torsion motion).
   if (model && model->describe_mode && sp.type == cont::PointType::HB && sp.critical_vectors.cols() > 0) {
@@ -33,17 +64,33 @@ std::string describe(const cont::SpecialPoint& sp, const std::string& pname, int
       if (k.rfind("share_", 0) == 0) mode += fmt::format(" {} {:.1f}%", k.substr(6), 100 * v);
     if (!mode.empty()) s += " mode:" + mode;
   }
-  if (sp.located == cont::Located::guess) s += " [location not converged]";
+  if (sp.located == cont::Located::guess) s += not_converged_tag(sp.bracket, units);
   if (!sp.note.empty()) s += " (" + sp.note + ")";
   return s;
 }
 
-std::string describe_periodic(const cont::po::PeriodicSpecialPoint& sp, const std::string& pname, int branch) {
-  std::string s = fmt::format("{:<5} branch {:<2} {} = {:<14.10g} period = {:<11.7g}", sp.label, branch, pname,
-                              sp.point.orbit.p, sp.point.orbit.T);
-  if (sp.type != cont::PointType::EP)
+/// The non-trivial multiplier of largest modulus (the one that says how stable the cycle is), or
+/// nothing when the multipliers were not computed.
+std::optional<cont::Complex> dominant_multiplier(const cont::po::FloquetResult& f) {
+  std::optional<cont::Complex> best;
+  if (!f.ok) return best;
+  for (int i = 0; i < f.multipliers.size(); ++i)
+    if (i != f.trivial && (!best || std::abs(f.multipliers[i]) > std::abs(*best))) best = f.multipliers[i];
+  return best;
+}
+
+std::string describe_periodic(const cont::po::PeriodicSpecialPoint& sp, const std::string& pname, int branch,
+                              const SummaryUnits& units) {
+  std::string s = fmt::format("{:<5} branch {:<2} {} = {:<18} period = {:.7g} {}", sp.label, branch, pname,
+                              units.p(sp.point.orbit.p), sp.point.orbit.T, units.time);
+  // LPC, PD, NS, BP: the critical multiplier; UZ and EP have none: the dominant one instead.
+  if (sp.type == cont::PointType::UZ || sp.type == cont::PointType::EP) {
+    if (const auto mu = dominant_multiplier(sp.point.floquet))
+      s += fmt::format(" dominant multiplier = ({:.6g}, {:.6g}), |mu| = {:.6g}", mu->real(), mu->imag(), std::abs(*mu));
+  } else {
     s += fmt::format(" multiplier = ({:.6g}, {:.6g})", sp.multiplier.real(), sp.multiplier.imag());
-  if (sp.located == cont::Located::guess) s += " [location not converged]";
+  }
+  if (sp.located == cont::Located::guess) s += not_converged_tag(sp.bracket, units);
   if (!sp.note.empty()) s += " (" + sp.note + ")";
   return s;
 }
@@ -60,19 +107,25 @@ int run_diagram(const DiagramOptions& opt) {
     throw InputError(spec.path, "continuation.parameter",
                      fmt::format("unknown parameter '{}' (known: {})", spec.continuation.parameter, known));
   }
-  model.params[free] = spec.continuation.lo;
+  // A run downwards ([continuation] direction = "down" or ds < 0) starts at the top of the range.
+  const bool down = spec.continuation.direction < 0;
+  model.params[free] = down ? spec.continuation.hi : spec.continuation.lo;
   if (const std::string bad = model.check_params(model.params); !bad.empty())
     throw InputError(spec.path, "model.parameters." + bad.substr(0, bad.find(':')),
                      bad.substr(bad.find(':') == std::string::npos ? 0 : bad.find(':') + 2));
-  const cont::Settings& settings = spec.continuation.settings;
+  cont::Settings settings = spec.continuation.settings;
+  if (down) settings.ds = -std::abs(settings.ds);  // start_from_guess orients the tangent by its sign
   const std::string& pname = model.param_names[free];
-  const std::string unit = model.unit_of(pname);
+  const SummaryUnits units(model, pname, spec.plot.units);
   cont::EquilibriumProblem prob(model.system, model.params, free);
 
   // Where the run starts: the case's start guess, or a labelled point of an earlier run.
   std::optional<RestartPoint> restart;
+  std::optional<SimulatedCycle> simulated;  // --from SIM_RUN: the settled cycle of `aerobif simulate`
   std::vector<cont::BranchStart> eq_starts;
-  if (!opt.from.empty()) {
+  if (!opt.from.empty() && is_simulation_run(opt.from)) {
+    simulated = cycle_from_simulation(opt.from, model, free, spec);
+  } else if (!opt.from.empty()) {
     restart = read_restart_point(opt.from, model, pname);
     if (restart->p < spec.continuation.lo || restart->p > spec.continuation.hi)
       throw InputError(spec.path, "continuation.range",
@@ -88,8 +141,11 @@ int run_diagram(const DiagramOptions& opt) {
       e[prob.n()] = 1.0;
       if (!cont::branch_tangent(prob, y, e, t))
         throw InputError("--from", opt.from, "no tangent at the saved point (singular: restart from a nearby point)");
+      // Both ways, or only the one the case names ([continuation] direction or the sign of ds).
+      if (t[prob.n()] < 0) t = -t;
       for (double dir : {1.0, -1.0})
-        eq_starts.push_back({y, dir * t, restart->label, restart->label, restart->type});
+        if (spec.continuation.direction == 0 || dir == spec.continuation.direction)
+          eq_starts.push_back({y, dir * t, restart->label, restart->label, restart->type});
     }
   } else {
     const cont::Vec guess = start_vector(spec, model);
@@ -130,11 +186,11 @@ int run_diagram(const DiagramOptions& opt) {
   cont::RunObserver observer;
   observer.on_point = [&](const cont::Branch& br) {
     dir.stream_points(br);
-    progress.update(fmt::format("branch {}: {} points, {} = {:.8g} {}", br.id, br.points.size(),
-                                pname, br.points.back().p, unit));
+    progress.update(fmt::format("branch {}: {} points, {} = {}", br.id, br.points.size(), pname,
+                                units.p(br.points.back().p)));
   };
   observer.on_special = [&](const cont::Branch& br, const cont::SpecialPoint& sp) {
-    const std::string line = describe(sp, pname, br.id, &model);
+    const std::string line = describe(sp, pname, br.id, units, &model);
     dir.log(line);
     progress.message(line);
   };
@@ -153,17 +209,19 @@ int run_diagram(const DiagramOptions& opt) {
 
   // LCO branches from every Hopf point (or from the restart's HB or orbit).
   std::vector<cont::po::PeriodicBranch> lcos;
-  const bool restart_lco = restart && restart->kind != RestartPoint::Kind::equilibrium;
+  const bool restart_lco = (restart && restart->kind != RestartPoint::Kind::equilibrium) || simulated;
+  if (simulated)
+    for (const auto& w : simulated->warnings) warnings.push_back(fmt::format("start from {}: {}", opt.from, w));
   if ((spec.periodic.enabled || restart_lco) && !stop_requested()) {
     LcoObserver lobs;
     lobs.on_point = [&](const cont::po::PeriodicBranch& br) {
       dir.stream_periodic(br);
       const auto& pt = br.points.back();
-      progress.update(fmt::format("LCO branch {} from {}: {} points, {} = {:.8g} {}, period {:.6g}", br.id,
-                                  br.from, br.points.size(), pname, pt.orbit.p, unit, pt.orbit.T));
+      progress.update(fmt::format("LCO branch {} from {}: {} points, {} = {}, period {:.6g} {}", br.id, br.from,
+                                  br.points.size(), pname, units.p(pt.orbit.p), pt.orbit.T, units.time));
     };
     lobs.on_special = [&](const cont::po::PeriodicBranch& br, const cont::po::PeriodicSpecialPoint& sp) {
-      const std::string line = describe_periodic(sp, pname, br.id);
+      const std::string line = describe_periodic(sp, pname, br.id, units);
       dir.log(line);
       progress.message(line);
     };
@@ -182,9 +240,13 @@ int run_diagram(const DiagramOptions& opt) {
       const bool from_orbit = restart && restart->kind == RestartPoint::Kind::periodic;
       // The periodic steps' defaults depend on the starting periods, known only now: the manifest
       // is written again with them, so that it re-runs exactly this case.
-      resolve_periodic_steps(spec, from_orbit ? restart->orbit.T : longest_period(seeds));
+      resolve_periodic_steps(spec, simulated    ? simulated->orbit.T
+                                   : from_orbit ? restart->orbit.T
+                                                : longest_period(seeds));
       dir.write_manifest(opt.argv);
-      if (from_orbit) {
+      if (simulated) {
+        lcos = run_lco_from_simulation(model, free, spec, *simulated, labels, first_id, lobs);
+      } else if (from_orbit) {
         lcos = run_lco_from_orbit(model, free, spec, restart->orbit, restart->label, restart->type, labels,
                                   first_id, lobs);
       } else {
@@ -215,10 +277,10 @@ int run_diagram(const DiagramOptions& opt) {
     fmt::print("{} equilibrium branch{} of {} in {}\n", run.branches.size(),
                run.branches.size() == 1 ? "" : "es", spec.name, dir.path().string());
     for (const cont::Branch& br : run.branches)
-      for (const cont::SpecialPoint& sp : br.special) fmt::print("  {}\n", describe(sp, pname, br.id, &model));
+      for (const cont::SpecialPoint& sp : br.special) fmt::print("  {}\n", describe(sp, pname, br.id, units, &model));
     for (const auto& br : lcos) {
       fmt::print("  LCO branch {} from {}: {} points\n", br.id, br.from, br.points.size());
-      for (const auto& sp : br.special) fmt::print("  {}\n", describe_periodic(sp, pname, br.id));
+      for (const auto& sp : br.special) fmt::print("  {}\n", describe_periodic(sp, pname, br.id, units));
     }
   }
   if (opt.plot) {

@@ -10,7 +10,7 @@ struct DiagramOptions {
   std::string case_file;
   std::string out_dir;               ///< "" = runs/<case name>
   std::vector<std::string> set;      ///< --set NAME=VALUE
-  std::string from;                  ///< --from RUN_DIR/LABEL: restart from a labelled point
+  std::string from;                  ///< --from RUN_DIR/LABEL (a labelled point) or SIM_RUN (a simulated cycle)
   bool quiet = false;
   bool plot = true;
   bool force = false;                ///< --force: replace same-named files in a directory not aerobif's

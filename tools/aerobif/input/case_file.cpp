@@ -145,8 +145,30 @@ ModelSpec read_model(const Reader& r, const toml::table& root) {
   return m;
 }
 
-/// [continuation.periodic] ds, ds_min, ds_max: each > 0 and, among those given, ds_min ≤ ds ≤ ds_max
-/// (the defaults, made per run, yield to the limits given here).
+/// `direction` ("up" | "down") and the sign of `ds` in table `t` (named `where`): +1, −1, or 0 when
+/// neither is given. A negative ds means down (AUTO's DS < 0); the two must agree. `ds` itself,
+/// if given, is returned through `ds` as its magnitude.
+int read_direction(const Reader& r, const toml::table& t, const std::string& where, std::optional<double>& ds) {
+  int dir = 0;
+  if (auto v = t.get("ds")) {
+    ds = r.number(*v, where + ".ds");
+    if (*ds == 0) r.fail(where + ".ds", "must not be 0 (negative: continue downwards)");
+    dir = *ds < 0 ? -1 : 0;
+    ds = std::abs(*ds);
+  }
+  if (auto v = t.get("direction")) {
+    const std::string d = r.string(*v, where + ".direction");
+    if (d != "up" && d != "down")
+      r.fail(where + ".direction", fmt::format("unknown value \"{}\" (expected \"up\" or \"down\")", d));
+    if (d == "up" && dir < 0)
+      r.fail(where + ".direction", "\"up\" contradicts the negative ds (give one of them)");
+    dir = d == "up" ? 1 : -1;
+  }
+  return dir;
+}
+
+/// [continuation.periodic] ds, ds_min, ds_max: each > 0 (ds may be negative: direction "down") and,
+/// among those given, ds_min ≤ |ds| ≤ ds_max (the defaults, made per run, yield to the limits given here).
 void read_periodic_steps(const Reader& r, const toml::table& pt, PeriodicSpec& per) {
   auto positive = [&](const char* key, std::optional<double>& out) {
     if (auto v = pt.get(key)) {
@@ -155,7 +177,7 @@ void read_periodic_steps(const Reader& r, const toml::table& pt, PeriodicSpec& p
       if (!(*out > 0)) r.fail(name, "must be > 0");
     }
   };
-  positive("ds", per.ds);
+  per.direction = read_direction(r, pt, "continuation.periodic", per.ds);
   positive("ds_min", per.ds_min);
   positive("ds_max", per.ds_max);
   if (per.ds_min && per.ds_max && !(*per.ds_min <= *per.ds_max))
@@ -173,7 +195,7 @@ ContinuationSpec read_continuation(const Reader& r, const toml::table& root, Per
   const toml::table& t = r.table(*node, "continuation");
   r.only_keys(t, "continuation",
               {"parameter", "range", "start", "ds", "ds_min", "ds_max", "max_points", "tolerance",
-               "at", "periodic"});
+               "at", "direction", "periodic"});
   const toml::node* par = t.get("parameter");
   if (!par) r.fail("continuation.parameter", "missing: name the free parameter");
   c.parameter = r.string(*par, "continuation.parameter");
@@ -203,7 +225,9 @@ ContinuationSpec read_continuation(const Reader& r, const toml::table& root, Per
       if (!(out > 0)) r.fail(std::string("continuation.") + key, "must be > 0");
     }
   };
-  positive("ds", st.ds);
+  std::optional<double> ds;
+  c.direction = read_direction(r, t, "continuation", ds);
+  if (ds) st.ds = *ds;
   positive("ds_min", st.ds_min);
   positive("ds_max", st.ds_max);
   positive("tolerance", st.tolerance);
@@ -221,7 +245,7 @@ ContinuationSpec read_continuation(const Reader& r, const toml::table& root, Per
   if (auto p = t.get("periodic")) {
     const toml::table& pt = r.table(*p, "continuation.periodic");
     r.only_keys(pt, "continuation.periodic",
-                {"enabled", "ntst", "ncol", "max_points", "range", "ds", "ds_min", "ds_max"});
+                {"enabled", "ntst", "ncol", "max_points", "range", "ds", "ds_min", "ds_max", "direction"});
     if (auto v = pt.get("enabled")) per.enabled = r.boolean(*v, "continuation.periodic.enabled");
     auto count = [&](const char* key, int& out, int lo, int hi) {
       if (auto v = pt.get(key)) {

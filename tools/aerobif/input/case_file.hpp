@@ -32,7 +32,11 @@ struct ContinuationSpec {
   std::string parameter;
   double lo = 0.0, hi = 0.0;                      ///< range
   std::vector<std::pair<std::string, double>> start;  ///< state → guess; empty: all zeros
-  cont::Settings settings;                         ///< ds, ds_min, ds_max, max_points, tolerance, at
+  cont::Settings settings;                         ///< ds (> 0 here), ds_min, ds_max, max_points, tolerance, at
+  /// direction = "up" | "down", or the sign of ds [AUTO: sign of DS]: +1 up, −1 down (the run
+  /// starts at range[1] and goes towards range[0]), 0 not given (up from the start guess, both
+  /// ways from `--from LABEL`).
+  int direction = 0;
 };
 
 /// [continuation.periodic] (read and validated now; used by periodic-orbit continuation)
@@ -45,6 +49,10 @@ struct PeriodicSpec {
   /// Steps in the periodic arclength norm ∫|u|²dt + T² + p² [DS, DSMIN, DSMAX]; unset = derived
   /// per run from the branch's own scale (see default_periodic_steps in lco_runs.hpp).
   std::optional<double> ds, ds_min, ds_max;
+  /// direction = "up" | "down", or the sign of ds: the way a branch from a saved orbit
+  /// (`--from LABEL`) or a simulated cycle (`--from SIM_RUN`) is continued; 0 = both ways.
+  /// Branches from Hopf points go where the cycles are (the first Lyapunov coefficient says).
+  int direction = 0;
 };
 
 /// [plot]

@@ -325,6 +325,7 @@ std::string resolved_case_text(const CaseSpec& spec, const ModelInstance& instan
   }
   ct.insert("start", start);
   ct.insert("ds", s.ds);
+  if (c.direction != 0) ct.insert("direction", c.direction > 0 ? "up" : "down");
   ct.insert("ds_min", s.ds_min);
   ct.insert("ds_max", s.ds_max);
   ct.insert("max_points", s.max_points);
@@ -341,6 +342,7 @@ std::string resolved_case_text(const CaseSpec& spec, const ModelInstance& instan
   if (spec.periodic.ds) per.insert("ds", *spec.periodic.ds);
   if (spec.periodic.ds_min) per.insert("ds_min", *spec.periodic.ds_min);
   if (spec.periodic.ds_max) per.insert("ds_max", *spec.periodic.ds_max);
+  if (spec.periodic.direction != 0) per.insert("direction", spec.periodic.direction > 0 ? "up" : "down");
   const auto range = spec.periodic.range.value_or(std::make_pair(c.lo, c.hi));
   per.insert("range", toml::array{range.first, range.second});
   ct.insert("periodic", per);
