@@ -110,9 +110,10 @@ bool refined(const cont::po::PeriodicProblem& prob, const cont::po::PeriodicSett
 /// §5 of issue 15: a warning when the branch's orbits are not resolved by the mesh, from two
 /// figures at its worst point (largest trivial-multiplier error): that error itself, and the
 /// relative change of the period on the mesh refined twice (an error estimate of the period,
-/// Richardson). The suggested NTST scales the mesh by (error/1e-6)^(1/k), k the order measured
-/// between the two meshes (the error's decrease per halving), else the collocation's 2·NCOL
-/// (superconvergence at the mesh points); rounded up to a multiple of 10.
+/// Richardson). The suggested NTST scales the refined mesh by (its error/1e-6)^(1/k), k the order
+/// measured between the two meshes (the error's decrease per halving); else this mesh by the same
+/// with the collocation's order 2·NCOL (superconvergence at the mesh points); rounded up to a
+/// multiple of 10.
 void check_resolution(const cont::po::PeriodicProblem& prob, const cont::po::PeriodicSettings& ps,
                       const std::string& pname, const std::string& unit, cont::po::PeriodicBranch& br) {
   const cont::po::PeriodicPoint* worst = nullptr;
@@ -140,9 +141,12 @@ void check_resolution(const cont::po::PeriodicProblem& prob, const cont::po::Per
       how = fmt::format("order {:.2g} measured from NTST = {} to {}", k, N, 2 * N);
     }
   }
-  const double e = std::max(e_mult, std::isfinite(e_period) ? e_period : 0.0);
-  const double factor = std::pow(e / kSuggestedError, 1.0 / order);
-  const int suggested = std::min(100000, std::max(N + 1, static_cast<int>(10 * std::ceil(N * factor / 10.0))));
+  // From the finer mesh where the order was measured (nearer the asymptotic regime), else from this one.
+  const bool measured = how.rfind("order 2", 0) != 0;
+  const double base_n = measured ? 2.0 * N : N;
+  const double e = measured ? fl.trivial_error : std::max(e_mult, std::isfinite(e_period) ? e_period : 0.0);
+  const double factor = std::max(1.0, std::pow(e / kSuggestedError, 1.0 / order));
+  const int suggested = std::min(100000, std::max(N + 1, static_cast<int>(10 * std::ceil(base_n * factor / 10.0))));
   br.warnings.push_back(fmt::format(
       "the orbits are not resolved by the mesh (NTST = {}, NCOL = {}): at {} = {:.10g}{} the trivial multiplier is off "
       "1 by {:.3g}{} (above {:g}), so stability, PD, NS and BP are unreliable; set continuation.periodic.ntst = {} "
