@@ -41,8 +41,9 @@ TEST_CASE("wrong types are errors") {
   expect_bad("type2", replaced(kGood, "a = 1.0", "a = \"one\""), {"case.toml: model.parameters.a: expected a number"});
 }
 TEST_CASE("nonsense values are errors") {
-  expect_bad("negative-ds", replaced(kGood, "range     = [1.0, 3.0]", "range = [1.0, 3.0]\nds = -0.1"),
-             {"case.toml: continuation.ds: must be > 0"});
+  // A negative ds runs downwards (test_cli_starts.cpp); zero is no step at all.
+  expect_bad("zero-ds", replaced(kGood, "range     = [1.0, 3.0]", "range = [1.0, 3.0]\nds = 0"),
+             {"case.toml: continuation.ds: must not be 0"});
   expect_bad("empty-range", replaced(kGood, "[1.0, 3.0]", "[3.0, 1.0]"),
              {"case.toml: continuation.range: empty range"});
   expect_bad("max-points", replaced(kGood, "range     = [1.0, 3.0]", "range = [1.0, 3.0]\nmax_points = 0"),

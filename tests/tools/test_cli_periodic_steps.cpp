@@ -128,7 +128,7 @@ TEST_CASE("bad periodic steps are errors naming the key") {
   struct Bad {
     std::string table, message;
   };
-  for (const Bad& b : {Bad{"ds = -0.1", "case.toml: continuation.periodic.ds: must be > 0"},
+  for (const Bad& b : {Bad{"ds = 0", "case.toml: continuation.periodic.ds: must not be 0"},  // < 0: direction down
                        Bad{"ds_min = 0.5\nds_max = 0.1", "case.toml: continuation.periodic.ds_min: must not exceed ds_max"},
                        Bad{"ds = 1.0\nds_max = 0.5", "case.toml: continuation.periodic.ds: must not exceed ds_max"},
                        Bad{"ds_max = \"big\"", "case.toml: continuation.periodic.ds_max: expected a number"}}) {

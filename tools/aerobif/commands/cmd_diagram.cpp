@@ -265,6 +265,33 @@ int run_diagram(const DiagramOptions& opt) {
       for (const auto& w : br.warnings) warnings.push_back(fmt::format("LCO branch {} (from {}): {}", br.id, br.from, w));
     }
   }
+  // Points located only to a bracket: said once, with what to do (each summary line shows its
+  // bracket width).
+  std::string rough_eq, rough_po;
+  for (const cont::Branch& br : run.branches)
+    for (const cont::SpecialPoint& sp : br.special)
+      if (sp.located == cont::Located::guess) rough_eq += (rough_eq.empty() ? "" : ", ") + sp.label;
+  for (const auto& br : lcos)
+    for (const auto& sp : br.special)
+      if (sp.located == cont::Located::guess) rough_po += (rough_po.empty() ? "" : ", ") + sp.label;
+  if (!rough_eq.empty() || !rough_po.empty()) {
+    const std::string labels = rough_eq + (!rough_eq.empty() && !rough_po.empty() ? ", " : "") + rough_po;
+    std::string what;
+    if (!rough_po.empty())
+      what = fmt::format("for {} rerun with continuation.periodic.ntst doubled: the change of the value is the mesh's "
+                         "own error, which a converged location would not remove either", rough_po);
+    if (!rough_eq.empty())
+      what += fmt::format("{}for {} rerun with a smaller continuation.ds_max or continuation.tolerance (a step that "
+                          "brackets the point more tightly, a corrector that makes the test function less noisy)",
+                          what.empty() ? "" : "; ", rough_eq);
+    warnings.push_back(fmt::format(
+        "location not converged at {}: the bisection of the test function stopped at its iteration limit with the "
+        "bracket wider than the location tolerance (the test function is noisy at that scale). Each such point "
+        "lies within the bracket width printed with it, not to the 1e-6 relative of converged points: digits "
+        "beyond that width are not significant. That is enough to read the diagram and to restart from the label; "
+        "before quoting the point to more digits, {}",
+        labels, what));
+  }
   if (stop_requested()) {
     warnings.push_back(fmt::format("interrupted by {}: the run directory holds the branches computed so far "
                                    "(restart from a label with --from)",
