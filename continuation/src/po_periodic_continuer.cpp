@@ -594,6 +594,14 @@ bool PeriodicContinuer::advance() {
       }
     } else {
       leaves = cand->orbit.p > s_.p_max || cand->orbit.p < s_.p_min;
+      // A first step that jumps out of the range from a start inside it (a saved or simulated
+      // orbit near a bound, a large first ds) is shortened: the bound is then crossed by a later
+      // step, where the end is located. Otherwise the branch would end at its start.
+      const bool inside = cur_.orbit.p < s_.p_max && cur_.orbit.p > s_.p_min;
+      if (leaves && branch_.points.size() == 1 && inside && 0.5 * ds_ >= s_.ds_min) {
+        ds_ *= 0.5;
+        continue;
+      }
       if (leaves) {
         stop("left the parameter range", true);
         return false;

@@ -36,7 +36,7 @@ initial = { x = 1.0, y = 3.0 }
 /// r' = r(mu + r^2 - r^4), theta' = 1 in Cartesian form: a subcritical Hopf point at mu = 0 (out of
 /// the range), an inner unstable and an outer stable cycle of period 2π for mu in (-1/4, 0), r² =
 /// (1 ± sqrt(1 + 4 mu))/2, joined at the fold of cycles LPC at mu = -1/4. No Hopf point lies in the
-/// range [-0.5, -0.02]: the family is reached only from a simulation.
+/// range [-0.5, -0.05]: the family is reached only from a simulation.
 const std::string kIsolatedFamily = R"([model]
 states = ["x", "y"]
 [model.parameters]
@@ -46,9 +46,9 @@ x = "x*(mu + (x^2 + y^2) - (x^2 + y^2)^2) - y"
 y = "y*(mu + (x^2 + y^2) - (x^2 + y^2)^2) + x"
 [continuation]
 parameter = "mu"
-range     = [-0.5, -0.02]
+range     = [-0.5, -0.05]
 [continuation.periodic]
-ds = 0.01
+ntst = 40
 [simulate]
 t_end = 100.0
 dt_output = 0.02
@@ -156,6 +156,11 @@ TEST_CASE("--from SIM_RUN reaches the isolated cycle family of r' = r(mu + r^2 -
   CHECK_REL(first["max"][0].get<double>(), r_outer, kNodeSampling);
   CHECK_REL(first["period"].get<double>(), 2 * M_PI, 1e-6);  // θ' = 1
   CHECK(first["stable"] == true);
+  // Upwards: the default first step (1 % of range + period, 0.067 in the arclength norm) would
+  // jump past mu = -0.05; it is shortened, and the branch ends at the bound, not at its start.
+  const json& up = doc["branches"][0]["points"];
+  CHECK(up.size() > 2);
+  CHECK(up.back()["p"].get<double>() == doctest::Approx(-0.05));
   const json lpc = special(doc, "LPC1");
   REQUIRE(lpc.is_object());
   CHECK(std::abs(lpc["p"].get<double>() + 0.25) <= 1e-6);  // mission tolerance 1e-6·max(1, |p|)
@@ -163,7 +168,7 @@ TEST_CASE("--from SIM_RUN reaches the isolated cycle family of r' = r(mu + r^2 -
   // Past the fold the inner, unstable cycles, up to the end of the range.
   const json& down = doc["branches"][1];
   const json& last = down["points"].back();
-  CHECK(last["p"].get<double>() == doctest::Approx(-0.02));
+  CHECK(last["p"].get<double>() == doctest::Approx(-0.05));
   CHECK(last["stable"] == false);
   const double mu = last["p"].get<double>();  // the end as located (the radius moves 3.5x faster than mu there)
   CHECK_REL(last["max"][0].get<double>(), std::sqrt((1.0 - std::sqrt(1.0 + 4.0 * mu)) / 2.0), kNodeSampling);
