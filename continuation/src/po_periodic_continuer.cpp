@@ -553,7 +553,10 @@ bool PeriodicContinuer::advance() {
     // A branch joining two Hopf points (or returning to its own) reaches zero amplitude there, and the
     // collocation system stays regular through it: the continuation would go on into the same
     // cycles shifted by half a period and repeat the branch, with a false fold at the Hopf point.
-    if (branch_.points.size() > 1 && amplitude(cand->orbit) < 0.1 * max_amplitude_ &&
+    // (Either end of the step may be the small one: a point that lands next to the Hopf point, at
+    // a hundredth of the amplitude, is followed by a candidate already grown on the other side.)
+    if (branch_.points.size() > 1 &&
+        std::min(amplitude(cand->orbit), amplitude(cur_.orbit)) < 0.1 * max_amplitude_ &&
         deviation_overlap(cur_.orbit, cand->orbit, prob_.scheme()) < 0) {
       const double a0 = amplitude(cur_.orbit), a1 = amplitude(cand->orbit);
       const double p_zero = zero_amplitude_parameter(cur_.orbit.p, a0, cand->orbit.p, a1);

@@ -132,10 +132,14 @@ TEST_CASE("--from SIM_RUN: the simulated Brusselator cycle at b = 2.5 has the Ho
     CHECK_REL(first["period"].get<double>(), uz["period"].get<double>(), 1e-6);
     CHECK(first["stable"] == true);
   }
-  // One branch goes up to the end of the range, the other down (to the Hopf point at b = 2).
-  const double end0 = doc["branches"][0]["points"].back()["p"], end1 = doc["branches"][1]["points"][1]["p"];
+  // One branch goes up to the end of the range, the other down to the Hopf point at b = 2, where
+  // the cycles shrink onto the equilibrium: it ends there (no false fold, no second pass).
+  const double end0 = doc["branches"][0]["points"].back()["p"];
   CHECK(end0 == doctest::Approx(3.0));
-  CHECK(end1 < 2.5);
+  const json& down = doc["branches"][1];
+  CHECK(down["stop_reason"].get<std::string>().find("shrank onto an equilibrium") != std::string::npos);
+  CHECK(std::abs(down["points"].back()["p"].get<double>() - 2.0) < 1e-3);
+  CHECK(special(doc, "LPC1").is_null());
 }
 
 TEST_CASE("--from SIM_RUN reaches the isolated cycle family of r' = r(mu + r^2 - r^4) and its LPC at mu = -1/4") {
