@@ -226,3 +226,21 @@ TEST_CASE("periodic direction down continues a simulated cycle only downwards") 
   CHECK(doc["branches"][0]["points"][1]["p"].get<double>() < -0.1);
   CHECK(special(doc, "LPC1").is_object());
 }
+
+TEST_CASE("--from LABEL on an equilibrium goes both ways, or only down with direction = \"down\"") {
+  Scratch s("from-label-down");
+  s.write("bru.toml", clitest::kBrusselatorCase + "at        = [2.5]\n[continuation.periodic]\nenabled = false\n");
+  REQUIRE(s.run("diagram bru.toml --out first --quiet --no-plot").code == 0);
+  REQUIRE(s.run("diagram bru.toml --from first/UZ1 --out both --quiet --no-plot").code == 0);
+  REQUIRE(s.run("diagram bru.toml --from first/UZ1 --out down --quiet --no-plot --set 'continuation.direction=\"down\"'").code == 0);
+  const json both = diagram(s, "both"), down = diagram(s, "down");
+  CHECK(both["branches"].size() == 2);
+  REQUIRE(down["branches"].size() == 1);
+  const json& pts = down["branches"][0]["points"];
+  CHECK(pts[0]["p"].get<double>() == doctest::Approx(2.5));
+  CHECK(pts[1]["p"].get<double>() < 2.5);
+  CHECK(pts.back()["p"].get<double>() == doctest::Approx(1.0));
+  // The earlier run's labels are not reused (HB1 is taken): the Hopf point is HB2 here.
+  REQUIRE(special(down, "HB2").is_object());
+  CHECK(std::abs(special(down, "HB2")["p"].get<double>() - 2.0) <= 1e-6 * 2.0);
+}
