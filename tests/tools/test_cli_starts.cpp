@@ -244,3 +244,30 @@ TEST_CASE("--from LABEL on an equilibrium goes both ways, or only down with dire
   REQUIRE(special(down, "HB2").is_object());
   CHECK(std::abs(special(down, "HB2")["p"].get<double>() - 2.0) <= 1e-6 * 2.0);
 }
+
+TEST_CASE("--from SIM_RUN on the HGW wing at 70 ft/s finds the torus point NS1 of the Hopf-started branch") {
+  // models/cases/hgw-simulate-70fts.toml (2+2+2 modes, the LCO reached after ~110 s) and the same
+  // model with a [continuation] table: the branch through the simulated LCO and the branch from
+  // the Hopf point are one family, whose torus point (row 17 of the targets: 71.46 ft/s) both find.
+  Scratch s("fromsim-hgw");
+  const std::string sim_case = std::string(AEROBIF_SOURCE_DIR) + "/models/cases/hgw-simulate-70fts.toml";
+  std::string text = clitest::slurp(sim_case);
+  text = text.substr(0, text.find("[simulate]")) + R"([continuation]
+parameter = "V"
+range     = [6.096, 24.384]
+[continuation.periodic]
+range = [17.0, 24.384]
+)";
+  s.write("wing.toml", text);
+  REQUIRE(s.run("simulate " + sim_case + " --out sim --quiet --no-plot").code == 0);
+  REQUIRE(s.run("diagram wing.toml --out hopf --quiet --no-plot").code == 0);
+  REQUIRE(s.run("diagram wing.toml --from sim --out fromsim --quiet --no-plot").code == 0);
+  const json hopf = diagram(s, "hopf"), doc = diagram(s, "fromsim");
+  const json ns_hopf = special(hopf, "NS1"), ns_sim = special(doc, "NS1");
+  REQUIRE(ns_hopf.is_object());
+  REQUIRE(ns_sim.is_object());
+  CHECK(doc["branches"][0]["points"][0]["p"].get<double>() == doctest::Approx(21.336));  // 70 ft/s
+  // Both located to the mission tolerance on the same discretisation: within 1e-6 relative.
+  CHECK_REL(ns_sim["p"].get<double>(), ns_hopf["p"].get<double>(), 1e-6);
+  CHECK_REL(ns_sim["p"].get<double>() / 0.3048, 71.46, 1e-4);  // the target's 4 digits
+}
