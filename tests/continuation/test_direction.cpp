@@ -22,7 +22,7 @@ const SpecialPoint* first_of(const EquilibriumRun& r, PointType t) {
 }
 }  // namespace
 
-TEST_CASE("a negative ds points the start's tangent towards decreasing p, its size is |ds|") {
+TEST_CASE("a negative ds points the start's tangent towards decreasing p with step size |ds|") {
   Vec params(2);
   params << 1.0, 3.0;  // Brusselator a = 1, b = 3: equilibrium (1, 3)
   EquilibriumProblem prob(wrap(testproblems::Brusselator{}), params, 1);
@@ -37,7 +37,7 @@ TEST_CASE("a negative ds points the start's tangent towards decreasing p, its si
   CHECK((up.t + down.t).norm() < 1e-12);  // the same tangent, turned round
 }
 
-TEST_CASE("Brusselator down from b = 3: HB at b = 2 as up from b = 1, and the EP at the bottom") {
+TEST_CASE("Brusselator down from b = 3 finds the HB at b = 2 as up from b = 1 and ends at the bottom") {
   Settings s;
   s.p_min = 1.0;
   s.p_max = 3.0;
@@ -67,7 +67,7 @@ TEST_CASE("Brusselator down from b = 3: HB at b = 2 as up from b = 1, and the EP
   CHECK(pts.back().stable);
 }
 
-TEST_CASE("pitchfork down from p = 1: the BP at p = c and both emanating branches, as up") {
+TEST_CASE("pitchfork down from p = 1 finds the BP at p = c and both emanating branches") {
   Settings s;
   s.p_min = -1.0;
   s.p_max = 1.0;

@@ -28,7 +28,7 @@ std::string periodic_warnings(const json& doc) {
 }
 }  // namespace
 
-TEST_CASE("ntst = 2 warns that the mesh does not resolve the LCOs, and the suggested NTST resolves them") {
+TEST_CASE("ntst = 2 warns that the mesh does not resolve the LCOs and the suggested NTST resolves them") {
   Scratch s("acc-ntst");
   s.write("bru.toml", kBrusselator);
   const auto r = s.run("diagram bru.toml --out coarse --quiet --no-plot --set continuation.periodic.ntst=2");
@@ -58,7 +58,7 @@ TEST_CASE("the default mesh gives no resolution warning on the Brusselator") {
   CHECK(r.err.find("not resolved") == std::string::npos);
 }
 
-TEST_CASE("summary: UZ and EP points of LCO branches print the stored dominant multiplier, not (0, 0)") {
+TEST_CASE("summary: UZ and EP points of LCO branches print the stored dominant multiplier instead of zero") {
   Scratch s("acc-mult");
   s.write("bru.toml", kBrusselator);
   const auto r = s.run("diagram bru.toml --out run --no-plot");
@@ -81,7 +81,7 @@ TEST_CASE("summary: UZ and EP points of LCO branches print the stored dominant m
   CHECK(r.out.find("multiplier = (0, 0)") == std::string::npos);
 }
 
-TEST_CASE("summary: the HGW case asking for imperial units prints V in ft/s, omega in rad/s and l1 in 1/s") {
+TEST_CASE("summary: the HGW case asking for imperial units prints V in ft/s and omega in rad/s and l1 in 1/s") {
   Scratch s("acc-units");
   const std::string fig7a = std::string(AEROBIF_SOURCE_DIR) + "/models/cases/hgw-fig7a.toml";
   const auto r = s.run("diagram " + fig7a + " --out run --no-plot --set continuation.periodic.enabled=false");

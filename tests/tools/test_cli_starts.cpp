@@ -178,7 +178,7 @@ TEST_CASE("--from SIM_RUN reaches the isolated cycle family of r' = r(mu + r^2 -
   CHECK_REL(last["max"][0].get<double>(), std::sqrt((1.0 - std::sqrt(1.0 + 4.0 * mu)) / 2.0), kNodeSampling);
 }
 
-TEST_CASE("--from SIM_RUN refuses a simulation on an equilibrium, one not settled and one of other parameters") {
+TEST_CASE("--from SIM_RUN refuses simulations on an equilibrium or not settled or of another model or parameters") {
   Scratch s("fromsim-bad");
   s.write("bru.toml", kBrusselatorSim);
   SUBCASE("settled onto an equilibrium (b = 1.5, before the Hopf point)") {
@@ -227,7 +227,7 @@ TEST_CASE("periodic direction down continues a simulated cycle only downwards") 
   CHECK(special(doc, "LPC1").is_object());
 }
 
-TEST_CASE("--from LABEL on an equilibrium goes both ways, or only down with direction = \"down\"") {
+TEST_CASE("--from LABEL on an equilibrium goes both ways or only down with direction down") {
   Scratch s("from-label-down");
   s.write("bru.toml", clitest::kBrusselatorCase + "at        = [2.5]\n[continuation.periodic]\nenabled = false\n");
   REQUIRE(s.run("diagram bru.toml --out first --quiet --no-plot").code == 0);
