@@ -553,7 +553,10 @@ bool PeriodicContinuer::advance() {
     // A branch joining two Hopf points (or returning to its own) reaches zero amplitude there, and the
     // collocation system stays regular through it: the continuation would go on into the same
     // cycles shifted by half a period and repeat the branch, with a false fold at the Hopf point.
-    if (branch_.points.size() > 1 && amplitude(cand->orbit) < 0.1 * max_amplitude_ &&
+    // (Either end of the step may be the small one: a point that lands next to the Hopf point, at
+    // a hundredth of the amplitude, is followed by a candidate already grown on the other side.)
+    if (branch_.points.size() > 1 &&
+        std::min(amplitude(cand->orbit), amplitude(cur_.orbit)) < 0.1 * max_amplitude_ &&
         deviation_overlap(cur_.orbit, cand->orbit, prob_.scheme()) < 0) {
       const double a0 = amplitude(cur_.orbit), a1 = amplitude(cand->orbit);
       const double p_zero = zero_amplitude_parameter(cur_.orbit.p, a0, cand->orbit.p, a1);
@@ -594,6 +597,14 @@ bool PeriodicContinuer::advance() {
       }
     } else {
       leaves = cand->orbit.p > s_.p_max || cand->orbit.p < s_.p_min;
+      // A first step that jumps out of the range from a start inside it (a saved or simulated
+      // orbit near a bound, a large first ds) is shortened: the bound is then crossed by a later
+      // step, where the end is located. Otherwise the branch would end at its start.
+      const bool inside = cur_.orbit.p < s_.p_max && cur_.orbit.p > s_.p_min;
+      if (leaves && branch_.points.size() == 1 && inside && 0.5 * ds_ >= s_.ds_min) {
+        ds_ *= 0.5;
+        continue;
+      }
       if (leaves) {
         stop("left the parameter range", true);
         return false;
