@@ -108,13 +108,15 @@ def self_test(validators):
                            "eigenvalues": [[0.0, 1.0]], "omega": 1.0, "l1": -1.0, "criticality": "supercritical"}]}
     diagram = {"parameter": "b", "states": ["x"], "monitors": [], "units": {"b": "-", "x": "-"}, "model": "user",
                "default_measure": "x", "plot_units": "si", "status": "complete", "warnings": [],
-               "aerobif_version": "0", "branches": [branch]}
+               "aerobif_version": "0", "aerobif_commit": "69aacd4c1e2a", "branches": [branch]}
     broken = []
     d = copy.deepcopy(diagram); del d["branches"][0]["special"][0]["omega"]; broken.append(("HB without omega", d))
     d = copy.deepcopy(diagram); d["branches"][0]["kind"] = "cycle"; broken.append(("unknown branch kind", d))
     d = copy.deepcopy(diagram); d["status"] = "done"; broken.append(("unknown status", d))
     d = copy.deepcopy(diagram); d["branches"][0]["points"][0]["n_unstable"] = -1; broken.append(("n_unstable < 0", d))
     d = copy.deepcopy(diagram); d["branches"][0]["kind"] = "periodic"; broken.append(("equilibrium points on a periodic branch", d))
+    d = copy.deepcopy(diagram); del d["aerobif_commit"]; broken.append(("no aerobif_commit", d))
+    d = copy.deepcopy(diagram); d["aerobif_commit"] = "v0.1"; broken.append(("a commit that is not a git hash", d))
     failures += not expect(validators["diagram"], "diagram: a minimal diagram", diagram, True)
     for what, doc in broken:
         failures += not expect(validators["diagram"], f"diagram: {what}", doc, False)
@@ -123,7 +125,7 @@ def self_test(validators):
                                                 "n_unstable_other": 0, "stable_elsewhere": True, "arclength": 0.0}],
              "special": [], "discontinuities": []}
     sweep = {"parameters": ["b1", "b2"], "p_order": ["b1", "b2"], "states": ["x", "y"], "units": {}, "model": "user",
-             "ranges": [[-1, 1], [-1.5, 1]], "plot_units": "si", "aerobif_version": "0", "status": "complete",
+             "ranges": [[-1, 1], [-1.5, 1]], "plot_units": "si", "aerobif_version": "0", "aerobif_commit": "unknown", "status": "complete",
              "warnings": [], "diagrams": [], "curves": [curve], "seconds": 1.0}
     failures += not expect(validators["sweep"], "sweep: a minimal sweep", sweep, True)
     d = copy.deepcopy(sweep); d["curves"][0]["points"][0]["p"] = [0.0]; failures += not expect(

@@ -315,6 +315,7 @@ int run_cfd_on_ranks(const CfdOptions& opt) {
   json j;
   j["case"] = path;
   j["aerobif_version"] = version();
+  j["aerobif_commit"] = git_commit();
   j["date"] = now_iso();
   j["mach"] = c.inf.mach;
   j["alpha_deg"] = c.inf.alpha_deg;

@@ -184,6 +184,7 @@ int run_flutter(const FlutterOptions& opt) {
                             {"g_min", num(gmin)}, {"g_max", num(gmax)}});
   }
   doc["aerobif_version"] = version();
+  doc["aerobif_commit"] = git_commit();
   write_atomically(dir / "flutter.json", doc.dump(1));
 
   if (!opt.quiet) {

@@ -115,7 +115,7 @@ int run_optimize(const OptimizeOptions& opt) {
                               opt.force, "--out", joined_command(opt.argv));
   {
     std::ostringstream m;
-    m << "# Resolved case written by aerobif " << version() << " on " << now_iso() << "\n# source: " << spec.path
+    m << "# Resolved case written by aerobif " << version() << " (commit " << git_commit() << ") on " << now_iso() << "\n# source: " << spec.path
       << "\n# command:";
     for (const auto& a : opt.argv) m << ' ' << a;
     m << "\n# Re-run exactly this optimisation with: aerobif optimize manifest.toml\n\n"
@@ -212,6 +212,7 @@ int run_optimize(const OptimizeOptions& opt) {
   doc["result"] = res;
   doc["status"] = complete ? "converged" : "partial";
   doc["aerobif_version"] = version();
+  doc["aerobif_commit"] = git_commit();
   write_atomically(dir / "optimize.json", doc.dump(1));
 
   std::vector<std::string> warnings;

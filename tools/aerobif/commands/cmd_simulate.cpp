@@ -157,7 +157,7 @@ void write_manifest(const fs::path& dir, const CaseSpec& spec, const ModelInstan
   root.insert("simulate", st);
   root.insert("plot", plot_settings_table(spec.plot, model.default_measure));
   std::ostringstream os;
-  os << "# Resolved case written by aerobif " << version() << " on " << now_iso() << "\n";
+  os << "# Resolved case written by aerobif " << version() << " (commit " << git_commit() << ") on " << now_iso() << "\n";
   os << "# source: " << spec.path << "\n# command:";
   for (const auto& a : argv) os << ' ' << a;
   os << "\n# Re-run exactly this simulation with: aerobif simulate manifest.toml\n\n" << toml_text(root) << "\n";
@@ -337,6 +337,7 @@ int run_simulate(const SimulateOptions& opt) {
   doc["phase"] = phase;
   doc["warnings"] = warnings;
   doc["aerobif_version"] = version();
+  doc["aerobif_commit"] = git_commit();
   write_atomically(dir / "simulation.json", doc.dump(1));
 
   if (!opt.quiet) {

@@ -141,6 +141,7 @@ void write_sweep_json(const SweepJob& job) {
   doc["model"] = m.kind;
   doc["plot_units"] = job.spec.plot.units;
   doc["aerobif_version"] = version();
+  doc["aerobif_commit"] = git_commit();
   std::vector<std::string> warnings;
   bool complete = true, running = false;
   for (const auto& mem : job.members) {
@@ -204,7 +205,7 @@ void write_manifest(const SweepJob& job, const std::vector<std::string>& argv) {
   toml::table root;
   root.insert("sweep", t);
   std::ostringstream os;
-  os << "# Resolved case written by aerobif " << version() << " on " << now_iso() << "\n";
+  os << "# Resolved case written by aerobif " << version() << " (commit " << git_commit() << ") on " << now_iso() << "\n";
   os << "# source: " << job.spec.path << "\n# command:";
   for (const auto& a : argv) os << ' ' << a;
   os << "\n# Re-run exactly this sweep with: aerobif sweep manifest.toml\n\n"

@@ -161,6 +161,7 @@ int run_verify(const VerifyOptions& opt) {
   doc["phase"] = phase_states(c, ref_p2p);
   doc["status"] = complete ? "complete" : "partial";
   doc["aerobif_version"] = version();
+  doc["aerobif_commit"] = git_commit();
   doc["warnings"] = warnings;
   write_atomically(dir / "verify.json", doc.dump(1));
 

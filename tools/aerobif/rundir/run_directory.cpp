@@ -186,6 +186,7 @@ void RunDirectory::write_results(const std::vector<cont::Branch>& branches,
         all_warnings.push_back(branch_warning(br, w));
   doc["warnings"] = all_warnings;
   doc["aerobif_version"] = version();
+  doc["aerobif_commit"] = git_commit();
   cont::Vec params = model_.params, mon;
   auto monitors_of = [&](const cont::Point& pt) {
     params[free_] = pt.p;
@@ -415,7 +416,7 @@ std::string resolved_case_text(const CaseSpec& spec, const ModelInstance& instan
 
 void RunDirectory::write_manifest(const std::vector<std::string>& argv) {
   std::ostringstream os;
-  os << "# Resolved case written by aerobif " << version() << " on " << now_iso() << "\n";
+  os << "# Resolved case written by aerobif " << version() << " (commit " << git_commit() << ") on " << now_iso() << "\n";
   os << "# source: " << spec_.path << "\n# command:";
   for (const auto& a : argv) os << ' ' << a;
   os << "\n# Re-run exactly this case with: aerobif diagram manifest.toml\n\n"
