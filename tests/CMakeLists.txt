@@ -188,9 +188,35 @@ foreach(label UZ2 UZ1)  # an LCO label (orbit) and an equilibrium label (perturb
                       verify ${schema_runs}/brusselator/${label})
   set_tests_properties("schemas: verify brusselator ${label}" PROPERTIES FIXTURES_REQUIRED schema-brusselator)
 endforeach()
+# The starts and user-model features of issue 15 §5-6: a run downwards, the mesh-resolution warning
+# (NTST 2), a user model with monitors and units (tests/schema-cases/hopf-monitors.toml; its
+# verify lists the monitor r2, constant on the orbit, under not_judged) and an LCO branch started
+# from that model's simulation (--from SIM_RUN: branch `from` is the simulation's directory).
+set(schema_cases ${CMAKE_CURRENT_SOURCE_DIR}/schema-cases)
+aerobif_schema_test("schemas: diagram brusselator downwards with a negative ds" brusselator-down schemas
+                    diagram ${cases}/brusselator.toml --set continuation.ds=-0.02)
+aerobif_schema_test("schemas: diagram brusselator with NTST 2 and its mesh-resolution warning" brusselator-ntst2 schemas
+                    diagram ${cases}/brusselator.toml --set continuation.periodic.ntst=2)
+aerobif_schema_test("schemas: diagram of a user model with monitors and units" hopf-monitors schemas
+                    diagram ${schema_cases}/hopf-monitors.toml)
+set_tests_properties("schemas: diagram of a user model with monitors and units" PROPERTIES FIXTURES_SETUP schema-hopf-monitors)
+aerobif_schema_test("schemas: verify of a user model's LCO with a monitor constant on it" hopf-monitors-verify schemas
+                    verify ${schema_runs}/hopf-monitors/UZ2)
+set_tests_properties("schemas: verify of a user model's LCO with a monitor constant on it" PROPERTIES
+                     FIXTURES_REQUIRED schema-hopf-monitors)
+aerobif_schema_test("schemas: simulate a user model with monitors" hopf-monitors-simulate schemas
+                    simulate ${schema_cases}/hopf-monitors.toml)
+set_tests_properties("schemas: simulate a user model with monitors" PROPERTIES FIXTURES_SETUP schema-hopf-simulation)
+aerobif_schema_test("schemas: diagram from a simulation run (--from SIM_RUN)" hopf-monitors-from-simulation schemas
+                    diagram ${schema_cases}/hopf-monitors.toml --from ${schema_runs}/hopf-monitors-simulate)
+set_tests_properties("schemas: diagram from a simulation run (--from SIM_RUN)" PROPERTIES
+                     FIXTURES_REQUIRED schema-hopf-simulation)
 
-# Long: the shipped cases in full, each with its own command (the simulate and cfd cases write no
-# JSON of these kinds), and the long runs above, validated after their verify tests.
+aerobif_schema_test("schemas: simulate hopf-simulate" hopf-simulate schemas simulate ${cases}/hopf-simulate.toml)
+aerobif_schema_test("schemas: simulate hgw-simulate-70fts" hgw-simulate-70fts schemas simulate ${cases}/hgw-simulate-70fts.toml)
+
+# Long: the shipped cases in full, each with its own command (the cfd cases write no JSON of these
+# kinds), and the long runs above, validated after their verify tests.
 # goland.toml and hgw-20ft.toml end partial (exit 3: goland's LCO branch stalls below ds_min near
 # V = 77 m/s where its multipliers are inaccurate; hgw-20ft's reaches max_points): what they write
 # must still be valid.

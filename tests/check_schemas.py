@@ -6,7 +6,7 @@
   check_schemas.py RUN_DIR --no-run         check an existing RUN_DIR
   check_schemas.py --self-test              the schemas are valid draft 2020-12 and reject broken documents
 
-Every diagram.json, sweep.json, optimize.json, verify.json and flutter.json under RUN_DIR (the
+Every diagram.json, sweep.json, optimize.json, verify.json, flutter.json and simulation.json under RUN_DIR (the
 sweep's diagrams/, a diagram's verify-*/ included) is validated against its schema; the command's
 own result file must be among them. The CSV tables a script loads (branches/, curves/, orbits/,
 special_points.csv, vg.csv, history.csv) must be plain tables: a header line first (no comment
@@ -22,9 +22,12 @@ import sys
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 SCHEMA_DIR = os.path.join(os.path.dirname(HERE), "docs", "schemas")
-KINDS = ("diagram", "sweep", "optimize", "verify", "flutter")
+KINDS = ("diagram", "sweep", "optimize", "verify", "flutter", "simulation")
+COMMAND_KIND = {"diagram": "diagram", "sweep": "sweep", "optimize": "optimize", "verify": "verify",
+                "flutter": "flutter", "simulate": "simulation"}
 TABLE_DIRS = ("branches", "curves", "orbits")
-TABLE_FILES = ("special_points.csv", "vg.csv", "history.csv")
+TABLE_FILES = ("special_points.csv", "vg.csv", "history.csv", "history-inside.csv", "history-outside.csv",
+               "orbit.csv", "simulation.csv")
 
 
 def load_schemas():
@@ -91,10 +94,10 @@ def check_dir(run_dir, validators, expect=None):
 
 
 def result_kind(command):
-    """The result file of an aerobif command line: diagram, sweep, optimize, verify or flutter."""
+    """The result file of an aerobif command line: diagram, sweep, optimize, verify, flutter or simulation."""
     for a in command[1:]:
-        if a in KINDS:
-            return a
+        if a in COMMAND_KIND:
+            return COMMAND_KIND[a]
     return None
 
 
@@ -133,6 +136,25 @@ def self_test(validators):
     d = copy.deepcopy(sweep); del d["p_order"]; failures += not expect(validators["sweep"], "sweep: no p_order", d, False)
     d = copy.deepcopy(sweep); d["curves"][0]["kind"] = "hopf"; failures += not expect(
         validators["sweep"], "sweep: unknown curve kind", d, False)
+    settled = {"kind": "periodic", "trend": None, "period": 2.0, "cycles": 20, "period_change": 1e-9,
+               "amplitude_change": 1e-9}
+    quantity = dict(settled, min=-1.0, max=1.0, mean=0.0, crossings_per_period=1, window=[10.0, 50.0])
+    simulation = {"case": "c", "model": "user", "states": ["x"], "monitors": [], "units": {"t": "-", "x": "-"},
+                  "parameters": {"mu": 0.5}, "status": "complete",
+                  "integration": {"method": "bdf", "rtol": 1e-8, "atol": 1e-10, "t_end": 60.0, "dt_output": 0.03,
+                                  "max_step": None, "max_steps": 1000000, "status": "success", "message": "",
+                                  "t_reached": 60.0, "t_last_sample": 60.0, "samples": 2001, "steps": 900,
+                                  "rhs_evals": 1200, "jacobian_evals": 40, "error_test_failures": 3,
+                                  "nonlinear_failures": 0, "jacobian": "exact", "wall_time_s": 0.01},
+                  "initial": {"from": "initial", "u0": [0.1]}, "final": {"t": 60.0, "u": [0.5]},
+                  "settled": dict(settled, states={"x": quantity}, monitors={}, cycle_tolerance=1e-3),
+                  "default_measure": "x", "plot_units": "si", "phase": [], "warnings": [], "aerobif_version": "0",
+                  "aerobif_commit": "unknown"}
+    failures += not expect(validators["simulation"], "simulation: a minimal simulation", simulation, True)
+    d = copy.deepcopy(simulation); d["settled"]["period"] = None; failures += not expect(
+        validators["simulation"], "simulation: a periodic settling without a period", d, False)
+    d = copy.deepcopy(simulation); d["initial"]["from"] = "equilibrium"; failures += not expect(
+        validators["simulation"], "simulation: a start from the equilibrium without its eigenvector", d, False)
     # The CSV check: a comment line first, or a row wider than the header, is not a plain table.
     import tempfile
     with tempfile.TemporaryDirectory() as tmp:
