@@ -195,7 +195,7 @@ endforeach()
 set(schema_cases ${CMAKE_CURRENT_SOURCE_DIR}/schema-cases)
 aerobif_schema_test("schemas: diagram brusselator downwards with a negative ds" brusselator-down schemas
                     diagram ${cases}/brusselator.toml --set continuation.ds=-0.02)
-aerobif_schema_test("schemas: diagram brusselator with NTST 2 and its mesh-resolution warning" brusselator-ntst2 schemas
+aerobif_schema_test("schemas: diagram brusselator with NTST 2 (orbits not resolved)" brusselator-ntst2 schemas
                     diagram ${cases}/brusselator.toml --set continuation.periodic.ntst=2)
 aerobif_schema_test("schemas: diagram of a user model with monitors and units" hopf-monitors schemas
                     diagram ${schema_cases}/hopf-monitors.toml)

@@ -103,6 +103,60 @@ TEST_CASE("describe a user case gives its equations and parameters and continuat
   }
 }
 
+TEST_CASE("describe a user case with monitors gives each monitor's expression and unit and the directions") {
+  Scratch s("describe-monitors");
+  // Units from the monitor's inline table, from [model.units], and none ("-").
+  s.write("hopf.toml", R"toml([model]
+states = ["x", "y"]
+[model.parameters]
+mu = -0.5
+[model.equations]
+x = "mu*x - y - x*(x^2 + y^2)"
+y = "x + mu*y - y*(x^2 + y^2)"
+[model.monitors]
+r2 = { expression = "x^2 + y^2", unit = "m^2" }
+xy = "x*y"
+angle = "atan2(y, x)"
+[model.units]
+x  = "m"
+y  = "m"
+xy = "m^2"
+[continuation]
+parameter = "mu"
+range     = [-0.5, 0.5]
+direction = "down"
+[continuation.periodic]
+ds = -0.01
+)toml");
+  const auto r = s.run("describe hopf.toml --json");
+  REQUIRE(r.code == 0);
+  const json d = json::parse(r.out);
+  REQUIRE(d["monitors"].size() == 3);
+  const json* r2 = find_named(d["monitors"], "r2");
+  const json* xy = find_named(d["monitors"], "xy");
+  const json* angle = find_named(d["monitors"], "angle");
+  REQUIRE((r2 && xy && angle));
+  CHECK(r2->at("expression") == "x^2 + y^2");
+  CHECK(r2->at("unit") == "m^2");
+  CHECK(xy->at("expression") == "x*y");
+  CHECK(xy->at("unit") == "m^2");
+  CHECK(angle->at("expression") == "atan2(y, x)");
+  CHECK(angle->at("unit") == "-");
+  CHECK(find_named(d["states"], "x")->at("unit") == "m");
+  CHECK(find_named(d["parameters"], "mu")->at("unit") == "-");
+  CHECK(d["settings"]["continuation"]["direction"] == "down");
+  CHECK(d["settings"]["periodic"]["direction"] == "down");
+  CHECK(d["settings"]["periodic"]["ds"] == 0.01);  // the step's size; its sign is the direction
+  SUBCASE("the text form shows each monitor with its unit and expression") {
+    const auto t = s.run("describe hopf.toml");
+    REQUIRE(t.code == 0);
+    CHECK(t.out.find("monitors (3):") != std::string::npos);
+    CHECK(t.out.find("  r2           m^2      = x^2 + y^2\n") != std::string::npos);
+    CHECK(t.out.find("  xy           m^2      = x*y\n") != std::string::npos);
+    CHECK(t.out.find("  angle        -        = atan2(y, x)\n") != std::string::npos);
+  }
+}
+
 TEST_CASE("describe hgw as text shows the units and defaults and meanings") {
   Scratch s("describe-text");
   const auto r = s.run("describe hgw");

@@ -135,6 +135,9 @@ json describe_model(const CaseSpec& spec, const ModelInstance& m) {
     if (hgw)
       for (const auto& info : models::hgw::monitor_info())
         if (info.name == name) mo["meaning"] = info.meaning;
+    // A user model's monitor is its [model.monitors] expression of the states and parameters.
+    for (const auto& mon : spec.model.monitors)
+      if (mon.name == name) mo["expression"] = mon.expression, mo["meaning"] = "monitor of the case: " + mon.expression;
     monitors.push_back(std::move(mo));
   }
   d["monitors"] = std::move(monitors);
@@ -156,13 +159,17 @@ json describe_settings(const CaseSpec& spec) {
   for (const auto& [k, v] : c.start) start[k] = v;
   out["continuation"] = {{"parameter", c.parameter}, {"range", {c.lo, c.hi}}, {"start", start}, {"ds", s.ds},
                          {"ds_min", s.ds_min},        {"ds_max", s.ds_max},   {"max_points", s.max_points},
-                         {"tolerance", s.tolerance},  {"at", s.at}};
+                         {"tolerance", s.tolerance},  {"at", s.at},
+                         {"direction", c.direction > 0   ? "up"
+                                       : c.direction < 0 ? "down"
+                                                         : "not given (up from the start; both ways from --from LABEL)"}};
   const PeriodicSpec& per = spec.periodic;
   auto opt = [](const std::optional<double>& v) { return v ? json(*v) : json("per run, from the branch's scale"); };
   const auto range = per.range.value_or(std::make_pair(c.lo, c.hi));
   out["periodic"] = {{"enabled", per.enabled}, {"ntst", per.ntst},  {"ncol", per.ncol},
                      {"max_points", per.max_points}, {"range", {range.first, range.second}},
-                     {"ds", opt(per.ds)}, {"ds_min", opt(per.ds_min)}, {"ds_max", opt(per.ds_max)}};
+                     {"ds", opt(per.ds)}, {"ds_min", opt(per.ds_min)}, {"ds_max", opt(per.ds_max)},
+                     {"direction", per.direction > 0 ? "up" : per.direction < 0 ? "down" : "both ways (orbit and simulation starts)"}};
   if (spec.sweep.present) {
     const SweepSpec& sw = spec.sweep;
     json fam = json::object();
@@ -203,7 +210,7 @@ void print_text(const json& d) {
   fmt::print("\nmonitors ({}):\n", d["monitors"].size());
   for (const json& s : d["monitors"])
     fmt::print("  {:<12} {:<8} {}\n", s["name"].get<std::string>(), s["unit"].get<std::string>(),
-               s.value("meaning", ""));
+               s.contains("expression") ? "= " + s["expression"].get<std::string>() : s.value("meaning", ""));
   std::string groups;
   for (const json& g : d["participation_groups"]) groups += (groups.empty() ? "" : ", ") + g.get<std::string>();
   fmt::print("\nparticipation groups (special_points.csv share_*): {}\n", groups);
