@@ -1,5 +1,6 @@
 #include "aerobif/commands/cmd_diagram.hpp"
 
+#include <cmath>
 #include <fmt/format.h>
 
 #include <cont/equilibrium_run.hpp>
@@ -70,26 +71,18 @@ std::string describe(const cont::SpecialPoint& sp, const std::string& pname, int
   return s;
 }
 
-/// The non-trivial multiplier of largest modulus (the one that says how stable the cycle is), or
-/// nothing when the multipliers were not computed.
-std::optional<cont::Complex> dominant_multiplier(const cont::po::FloquetResult& f) {
-  std::optional<cont::Complex> best;
-  if (!f.ok) return best;
-  for (int i = 0; i < f.multipliers.size(); ++i)
-    if (i != f.trivial && (!best || std::abs(f.multipliers[i]) > std::abs(*best))) best = f.multipliers[i];
-  return best;
-}
-
 std::string describe_periodic(const cont::po::PeriodicSpecialPoint& sp, const std::string& pname, int branch,
                               const SummaryUnits& units) {
   std::string s = fmt::format("{:<5} branch {:<2} {} = {:<18} period = {:.7g} {}", sp.label, branch, pname,
                               units.p(sp.point.orbit.p), sp.point.orbit.T, units.time);
-  // LPC, PD, NS, BP: the critical multiplier; UZ and EP have none: the dominant one instead.
+  // The multiplier diagram.json and special_points.csv give: LPC, PD, NS, BP the critical one;
+  // UZ and EP have none: the dominant one instead.
+  const cont::Complex mu = reported_multiplier(sp);
   if (sp.type == cont::PointType::UZ || sp.type == cont::PointType::EP) {
-    if (const auto mu = dominant_multiplier(sp.point.floquet))
-      s += fmt::format(" dominant multiplier = ({:.6g}, {:.6g}), |mu| = {:.6g}", mu->real(), mu->imag(), std::abs(*mu));
+    if (std::isfinite(mu.real()))
+      s += fmt::format(" dominant multiplier = ({:.6g}, {:.6g}), |mu| = {:.6g}", mu.real(), mu.imag(), std::abs(mu));
   } else {
-    s += fmt::format(" multiplier = ({:.6g}, {:.6g})", sp.multiplier.real(), sp.multiplier.imag());
+    s += fmt::format(" multiplier = ({:.6g}, {:.6g})", mu.real(), mu.imag());
   }
   if (sp.located == cont::Located::guess) s += not_converged_tag(sp.bracket, units);
   if (!sp.note.empty()) s += " (" + sp.note + ")";

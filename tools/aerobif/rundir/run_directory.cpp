@@ -72,6 +72,7 @@ std::vector<double> participation_shares(const ModelInstance& model, const cont:
 cont::Complex reported_multiplier(const cont::po::PeriodicSpecialPoint& sp) {
   if (sp.type != cont::PointType::UZ && sp.type != cont::PointType::EP) return sp.multiplier;
   const cont::po::FloquetResult& f = sp.point.floquet;
+  if (!f.ok) return {std::nan(""), std::nan("")};
   for (int i = 0; i < f.multipliers.size(); ++i)  // sorted by decreasing modulus: the first non-trivial
     if (i != f.trivial) return f.multipliers[i];
   return {std::nan(""), std::nan("")};
