@@ -1,4 +1,4 @@
-#include "aerobif/campaigns/verify_equilibrium.hpp"
+#include "aerobif/campaigns/equilibrium.hpp"
 
 #include <Eigen/LU>
 #include <algorithm>
@@ -7,16 +7,21 @@
 
 #include <cont/spectrum.hpp>
 
-namespace aerobif::verify {
+namespace aerobif {
 
-std::string newton(const cont::System& sys, const cont::Vec& p, cont::Vec& u) {
+std::string find_equilibrium(const cont::System& sys, const cont::Vec& p, cont::Vec& u, int* iterations) {
   const int n = sys.dim();
   cont::Vec f(n), ft(n);
   cont::Mat J(n, n);
+  int unused = 0;
+  int& it = iterations ? *iterations : unused;
+  it = 0;
   sys.rhs(u, p, f);
   if (!f.allFinite()) return "f is not finite at the guess";
+  // The guess is the equilibrium: no Jacobian needed (it may be infinite there, as of x^0.5 at 0,
+  // which the caller then reports as such).
   if (f.lpNorm<Eigen::Infinity>() == 0.0) return "";
-  for (int it = 1; it <= 50; ++it) {
+  for (it = 1; it <= 50; ++it) {
     sys.jacobian(u, p, J);
     if (!J.allFinite()) return "the Jacobian is not finite";
     const Eigen::FullPivLU<cont::Mat> lu(J);
@@ -75,4 +80,4 @@ Leading leading_mode(const cont::Mat& J) {
   return L;
 }
 
-}  // namespace aerobif::verify
+}  // namespace aerobif

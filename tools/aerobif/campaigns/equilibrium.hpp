@@ -1,16 +1,18 @@
-// The equilibrium at the verified point and its rightmost eigenvalue: where a perturbed start
-// begins, the centre the inside/outside starts of an unstable orbit are scaled about, and the
-// growth rate the simulation is compared with.
+// An equilibrium found by Newton from a guess and its rightmost eigenvalue: where `aerobif
+// simulate` with [simulate].perturb starts (campaigns/simulate_start), and, for `aerobif verify`,
+// the equilibrium at the verified point, the centre the inside/outside starts of an unstable orbit
+// are scaled about, and the growth rate the simulation is compared with.
 #pragma once
 #include <string>
 
 #include <cont/system.hpp>
 #include <cont/types.hpp>
 
-namespace aerobif::verify {
+namespace aerobif {
 
-/// Damped Newton on f(u, p) = 0 from u; "" on success, else the reason.
-std::string newton(const cont::System& sys, const cont::Vec& p, cont::Vec& u);
+/// Damped Newton on f(u, p) = 0 from u (u is overwritten with the root); "" on success, else the
+/// reason. `iterations`, when given: the Newton steps taken (0 when the guess is the equilibrium).
+std::string find_equilibrium(const cont::System& sys, const cont::Vec& p, cont::Vec& u, int* iterations = nullptr);
 
 /// The rightmost eigenvalue of ∂f/∂u at u and its eigenvector's real part (after rotating the
 /// eigenvector so that its largest component is real), scaled to largest component 1.
@@ -26,4 +28,4 @@ struct Leading {
 /// The rightmost eigenvalue of J, its eigenvector and the reference time of the runs.
 Leading leading_mode(const cont::Mat& J);
 
-}  // namespace aerobif::verify
+}  // namespace aerobif

@@ -9,7 +9,7 @@
 
 #include "aerobif/campaigns/verify_branch_values.hpp"
 #include "aerobif/campaigns/verify_context.hpp"
-#include "aerobif/campaigns/verify_equilibrium.hpp"
+#include "aerobif/campaigns/equilibrium.hpp"
 #include "aerobif/campaigns/verify_integration.hpp"
 #include "aerobif/campaigns/verify_point.hpp"
 

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <fmt/format.h>
 
-#include "aerobif/campaigns/verify_equilibrium.hpp"
+#include "aerobif/campaigns/equilibrium.hpp"
 #include "aerobif/input/input_error.hpp"
 
 namespace aerobif::verify {
@@ -134,7 +134,7 @@ cont::Vec equilibrium_at(const Context& c, const VerifyPoint& pt, const SampledO
   const int n = c.names.n;
   cont::Vec u_eq;
   cont::Vec u = pt.u_guess.size() == n ? pt.u_guess : sampled ? sampled->mean : cont::Vec::Zero(n);
-  const std::string why = newton(*c.model.system, c.params, u);
+  const std::string why = find_equilibrium(*c.model.system, c.params, u);
   if (why.empty()) u_eq = u;
   else if (pt.mode == Mode::equilibrium || pt.mode == Mode::branch_periodic)
     throw InputError(c.diagram_path.string(), pt.key, fmt::format("no equilibrium found by Newton at {}: {}", param_text(c, pt.p), why));
