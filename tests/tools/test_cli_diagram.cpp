@@ -138,3 +138,23 @@ start = { x = 0.7 }
   CHECK(last > 0.45);
   CHECK(last <= 0.5);
 }
+
+TEST_CASE("plot --out NAME.pdf writes NAME.pdf: the extension is the format, not part of the name") {
+  if (!clitest::fs::exists("/usr/bin/python3") || std::system("/usr/bin/python3 -c 'import matplotlib' 2>/dev/null") != 0)
+    return;  // no matplotlib: nothing is drawn
+  Scratch s("plot-out-ext");
+  s.write("bru.toml", clitest::kBrusselatorCase);
+  REQUIRE(s.run("diagram bru.toml --out run --quiet --no-plot").code == 0);
+  const auto r = s.run("plot run --out fig.pdf");
+  REQUIRE(r.code == 0);
+  CHECK(r.out == "fig.pdf\n");
+  CHECK(clitest::fs::exists(s.dir / "fig.pdf"));
+  CHECK(!clitest::fs::exists(s.dir / "fig.pdf.pdf"));
+  CHECK(!clitest::fs::exists(s.dir / "fig.pdf.png"));
+  SUBCASE("--format still decides when given") {
+    const auto r2 = s.run("plot run --out fig.png --format svg");
+    REQUIRE(r2.code == 0);
+    CHECK(clitest::fs::exists(s.dir / "fig.svg"));
+    CHECK(!clitest::fs::exists(s.dir / "fig.png.svg"));
+  }
+}

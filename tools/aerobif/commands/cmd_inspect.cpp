@@ -218,8 +218,14 @@ void print_written(const fs::path& dir_or_stem, const std::string& stem, const s
 
 }  // namespace
 
-int run_plot(const PlotOptions& opt) {
-  if (opt.run_dirs.empty()) throw InputError("plot", "-", "no run directory given");
+int run_plot(const PlotOptions& options) {
+  if (options.run_dirs.empty()) throw InputError("plot", "-", "no run directory given");
+  // --out fig7a.pdf: the extension is the format (unless --format says), not part of the stem.
+  PlotOptions opt = options;
+  if (const std::string ext = fs::path(opt.out).extension().string(); ext == ".png" || ext == ".pdf" || ext == ".svg") {
+    if (opt.format.empty()) opt.format = ext.substr(1);
+    opt.out = fs::path(opt.out).replace_extension().string();
+  }
   const std::string& first = opt.run_dirs.front();
   const std::string kind = run_kind(first);
   check_run(first, kind, opt);
