@@ -215,6 +215,25 @@ TEST_CASE("--from SIM_RUN refuses simulations on an equilibrium or not settled o
   }
 }
 
+TEST_CASE("--from a missing run or a diagram run without a label says so in one line with exit 2") {
+  Scratch s("from-missing");
+  s.write("bru.toml", kBrusselatorSim);
+  auto one_line = [](const clitest::Result& r, const std::string& text) {
+    CHECK(r.code == 2);
+    CHECK(clitest::line_count(r.err) == 1);
+    CHECK(r.err.find(text) != std::string::npos);
+  };
+  clitest::fs::create_directories(s.dir / "runs");
+  one_line(s.run("diagram bru.toml --from runs/nowhere --out run --quiet --no-plot"),
+           "--from: runs/nowhere: no such run: neither a simulation run runs/nowhere nor a diagram run runs (with diagram.json)");
+  REQUIRE(s.run("diagram bru.toml --out runs/bru --quiet --no-plot").code == 0);
+  one_line(s.run("diagram bru.toml --from runs/bru --out run --quiet --no-plot"),
+           "--from: runs/bru: a diagram run: give one of its labels (aerobif list runs/bru), e.g. runs/bru/HB1");
+  one_line(s.run("diagram bru.toml --from runs --out run --quiet --no-plot"),
+           "--from: runs: neither a simulation run (no simulation.json) nor RUN_DIR/LABEL of a diagram run");
+  one_line(s.run("diagram bru.toml --from runs/bru/HB9 --out run --quiet --no-plot"), "no label HB9 in runs/bru/diagram.json");
+}
+
 TEST_CASE("periodic direction down continues a simulated cycle only downwards") {
   Scratch s("fromsim-down");
   s.write("iso.toml", kIsolatedFamily + "");

@@ -31,12 +31,26 @@ cont::Vec vec_of(const json& a) {
 static RestartPoint read_saved_point(const std::string& from, const ModelInstance& model,
                                      const std::string& parameter) {
   RestartPoint rp;
+  // A run directory without a label: say which label is wanted (a simulation run is read elsewhere).
+  std::error_code ec;
+  if (fs::is_directory(from, ec)) {
+    const fs::path dir(from);
+    const std::string example = (dir / (fs::exists(dir / "diagram.json", ec) ? "HB1" : "LABEL")).string();
+    throw InputError("--from", from,
+                     fs::exists(dir / "diagram.json", ec)
+                         ? fmt::format("a diagram run: give one of its labels (aerobif list {}), e.g. {}", from, example)
+                         : "neither a simulation run (no simulation.json) nor RUN_DIR/LABEL of a diagram run");
+  }
   const auto slash = from.find_last_of('/');
   if (slash == std::string::npos || slash + 1 == from.size())
     throw InputError("--from", from, "expected RUN_DIR/LABEL, e.g. runs/hgw-fig7a/HB1");
   rp.run_dir = from.substr(0, slash);
   rp.label = from.substr(slash + 1);
   const fs::path path = fs::path(rp.run_dir) / "diagram.json";
+  if (!fs::exists(path, ec) && !fs::exists(from, ec))
+    throw InputError("--from", from,
+                     fmt::format("no such run: neither a simulation run {} nor a diagram run {} (with diagram.json)",
+                                 from, rp.run_dir));
   if (!fs::exists(path)) throw InputError(path.string(), "-", "no such file (not a run directory?)");
   check_input_file(path, path.string(), "-", kMaxRunFileBytes);
   json doc;
