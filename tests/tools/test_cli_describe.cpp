@@ -103,6 +103,29 @@ TEST_CASE("describe a user case gives its equations and parameters and continuat
   }
 }
 
+TEST_CASE("describe a user case gives each monitor's expression and the direction of its runs") {
+  Scratch s("describe-monitors");
+  s.write("mon.toml", clitest::kBrusselatorCase + "direction = \"down\"\n" +
+                          "[model.monitors]\nr2 = { expression = \"x^2 + y^2\", unit = \"m^2\" }\nxy = \"x*y\"\n");
+  const auto r = s.run("describe mon.toml --json");
+  REQUIRE(r.code == 0);
+  const json d = json::parse(r.out);
+  const json* r2 = find_named(d["monitors"], "r2");
+  REQUIRE(r2);
+  CHECK((*r2)["expression"] == "x^2 + y^2");
+  CHECK((*r2)["unit"] == "m^2");
+  CHECK((*r2)["meaning"] == "r2 = x^2 + y^2");
+  CHECK(find_named(d["monitors"], "xy")->at("expression") == "x*y");
+  CHECK(d["settings"]["continuation"]["direction"] == "down");
+  CHECK(d["settings"]["periodic"]["direction"].get<std::string>().rfind("both ways", 0) == 0);
+  SUBCASE("the text form lists the expression beside the unit") {
+    const auto t = s.run("describe mon.toml");
+    REQUIRE(t.code == 0);
+    CHECK(t.out.find("r2           m^2      r2 = x^2 + y^2") != std::string::npos);
+    CHECK(t.out.find("direction    = down\n") != std::string::npos);
+  }
+}
+
 TEST_CASE("describe hgw as text shows the units and defaults and meanings") {
   Scratch s("describe-text");
   const auto r = s.run("describe hgw");

@@ -135,6 +135,11 @@ json describe_model(const CaseSpec& spec, const ModelInstance& m) {
     if (hgw)
       for (const auto& info : models::hgw::monitor_info())
         if (info.name == name) mo["meaning"] = info.meaning;
+    for (const auto& um : spec.model.monitors)  // a user model's [model.monitors]: its expression
+      if (um.name == name) {
+        mo["expression"] = um.expression;
+        mo["meaning"] = name + " = " + um.expression;
+      }
     monitors.push_back(std::move(mo));
   }
   d["monitors"] = std::move(monitors);
@@ -157,12 +162,17 @@ json describe_settings(const CaseSpec& spec) {
   out["continuation"] = {{"parameter", c.parameter}, {"range", {c.lo, c.hi}}, {"start", start}, {"ds", s.ds},
                          {"ds_min", s.ds_min},        {"ds_max", s.ds_max},   {"max_points", s.max_points},
                          {"tolerance", s.tolerance},  {"at", s.at}};
+  // Which way the runs go: given (direction or the sign of ds), else the default.
+  out["continuation"]["direction"] = c.direction < 0 ? "down" : c.direction > 0 ? "up" : "not given: up from the start, both ways from --from";
   const PeriodicSpec& per = spec.periodic;
   auto opt = [](const std::optional<double>& v) { return v ? json(*v) : json("per run, from the branch's scale"); };
   const auto range = per.range.value_or(std::make_pair(c.lo, c.hi));
   out["periodic"] = {{"enabled", per.enabled}, {"ntst", per.ntst},  {"ncol", per.ncol},
                      {"max_points", per.max_points}, {"range", {range.first, range.second}},
-                     {"ds", opt(per.ds)}, {"ds_min", opt(per.ds_min)}, {"ds_max", opt(per.ds_max)}};
+                     {"ds", opt(per.ds)}, {"ds_min", opt(per.ds_min)}, {"ds_max", opt(per.ds_max)},
+                     {"direction", per.direction < 0   ? "down"
+                                   : per.direction > 0 ? "up"
+                                                       : "both ways from --from; from a Hopf point where the cycles are"}};
   if (spec.sweep.present) {
     const SweepSpec& sw = spec.sweep;
     json fam = json::object();
