@@ -191,7 +191,7 @@ int main(int argc, char** argv) {
                                        "optimize, cfd); several runs of one kind: drawn over each other");
   pl->add_option("run_dir", plot.run_dirs, "run directory (several: an overlay, written to RUN1/overlay.*)")->required();
   pl->add_option("--format", plot.format, "png, pdf, svg or a list (png,pdf); default the run's [plot] format");
-  pl->add_option("--out", plot.out, "where to write, without extension (default: in the run directory)");
+  pl->add_option("--out", plot.out, "where to write, e.g. fig7a (one file per format) or fig7a.pdf (the extension is the format unless --format says) (default: in the run directory)");
   pl->add_option("--measure", plot.measure,
                  "plotted quantity: a state, a monitor, or 'norm' (default: the run's)");
   pl->add_option("--units", plot.units, "si | imperial (speeds in ft/s, lengths in ft)")

@@ -14,7 +14,7 @@ struct PlotOptions {
   std::string units;    ///< "" = the run's [plot] units; "si" or "imperial"
   std::string orbit;    ///< a label: draw that orbit (time series, phase portrait) instead
   std::string format;   ///< "" = the run's [plot] format; e.g. "pdf" or "png,svg"
-  std::string out;      ///< path without extension; "" = the run's own figure (RUN/overlay for overlays)
+  std::string out;      ///< path; a .png/.pdf/.svg extension is the format (unless `format`); "" = the run's own figure (RUN/overlay for overlays)
 };
 /// Redraws a run's figures from its files (diagram, sweep, flutter V-g/V-f, simulation,
 /// verification, optimisation, CFD), or several runs of one kind over each other; exit code.
