@@ -75,7 +75,7 @@ TEST_CASE("direction down on the Brusselator starts at range[1] and finds HB1 at
   // The LCO branch from the Hopf point is the same: it goes where the cycles are (l1 < 0: b > 2).
   REQUIRE(down["branches"].size() == 2);
   CHECK(down["branches"][1]["from"] == "HB1");
-  CHECK(clitest::slurp(s.dir / "down/manifest.toml").find("direction = 'down'") != std::string::npos);
+  CHECK(clitest::slurp(s.dir / "down/manifest.toml").find("direction = \"down\"") != std::string::npos);
 }
 
 TEST_CASE("a negative continuation.ds runs the pitchfork-fold case down to the same BP and LP points") {
