@@ -250,6 +250,26 @@ class Figures(unittest.TestCase):
         self.assertIsNone(overlapping(labels))
         self.plt.close(fig)
 
+    def test_the_lco_label_sits_beside_its_curve_not_on_it(self):
+        import numpy as np
+        run = aerobif.load(os.path.join(SCRATCH, "bru"))
+        fig, ax = self.plt.subplots(figsize=(6.0, 4.2))
+        aerobif.plot_diagram(ax, run, measure="y")
+        fig.canvas.draw()
+        renderer = fig.canvas.get_renderer()
+        (lco,) = [t for t in ax.texts if t.get_text() == "LCO"]
+        bb = lco.get_window_extent(renderer)
+        # Every drawn line, sampled densely in display coordinates: none passes through the label.
+        for line in ax.get_lines():
+            xy = line.get_xydata()
+            if len(xy) < 2 or line.get_linestyle() in ("None", "none", " ", ""):
+                continue
+            d = ax.transData.transform(np.asarray(xy, dtype=float))
+            fine = np.concatenate([np.linspace(a, b, 50) for a, b in zip(d[:-1], d[1:])])
+            inside = ((fine[:, 0] > bb.x0) & (fine[:, 0] < bb.x1) & (fine[:, 1] > bb.y0) & (fine[:, 1] < bb.y1))
+            self.assertFalse(inside.any(), f"a line crosses the LCO label at {fine[inside][:1]}")
+        self.plt.close(fig)
+
     def test_one_legend_entry_per_point_type(self):
         run = aerobif.load(os.path.join(SCRATCH, "bru"))
         fig, ax = self.plt.subplots()

@@ -158,6 +158,6 @@ def plot_diagram(ax, run, measure=None, units=None, color=None, label=None, spec
         ax.figure.canvas.draw_idle()
         style.place_labels(ax, marks, color=color or "black")
     if branch_marks:
-        style.place_labels(ax, branch_marks, color=color or "black", fontsize=8, italic=True, avoid_lines=False)
+        style.place_labels(ax, branch_marks, color=color or "black", fontsize=8, italic=True)
     style.status_note(ax, run)
     return ax
