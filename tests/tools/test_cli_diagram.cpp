@@ -139,7 +139,7 @@ start = { x = 0.7 }
   CHECK(last <= 0.5);
 }
 
-TEST_CASE("plot --out NAME.pdf writes NAME.pdf: the extension is the format, not part of the name") {
+TEST_CASE("plot --out NAME.pdf writes NAME.pdf as the format the extension names and no NAME.pdf.png") {
   if (!clitest::fs::exists("/usr/bin/python3") || std::system("/usr/bin/python3 -c 'import matplotlib' 2>/dev/null") != 0)
     return;  // no matplotlib: nothing is drawn
   Scratch s("plot-out-ext");
