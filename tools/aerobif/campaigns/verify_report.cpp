@@ -44,11 +44,7 @@ json run_json(const RunOutput& r, const Context& c, const Outcome& o) {
   integ["t_max"] = r.t_max;
   integ["chunks"] = r.chunks;
   integ["samples"] = r.samples;
-  integ["steps"] = r.stats.steps;
-  integ["rhs_evals"] = r.stats.rhs_evals;
-  integ["jacobian_evals"] = r.stats.jacobian_evals;
-  integ["error_test_failures"] = r.stats.error_test_failures;
-  integ["nonlinear_failures"] = r.stats.nonlinear_failures;
+  put_integrate_stats(integ, r.stats);
   integ["wall_time_s"] = r.wall;
   j["integration"] = integ;
   j["final"] = {{"t", r.t_reached}, {"u", r.u_final.size() ? vec_json(r.u_final) : json::array()}};

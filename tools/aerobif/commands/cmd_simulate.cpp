@@ -303,11 +303,7 @@ int run_simulate(const SimulateOptions& opt) {
   integ["t_reached"] = res.t_reached;
   integ["t_last_sample"] = res.t_last_sample;
   integ["samples"] = res.samples;
-  integ["steps"] = res.stats.steps;
-  integ["rhs_evals"] = res.stats.rhs_evals;
-  integ["jacobian_evals"] = res.stats.jacobian_evals;
-  integ["error_test_failures"] = res.stats.error_test_failures;
-  integ["nonlinear_failures"] = res.stats.nonlinear_failures;
+  put_integrate_stats(integ, res.stats);
   integ["jacobian"] = res.jacobian == cont::Derivative::exact ? "exact" : "finite_difference";
   integ["wall_time_s"] = wall;
   doc["integration"] = integ;

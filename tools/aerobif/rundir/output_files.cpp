@@ -19,6 +19,14 @@ nlohmann::json vec_json(const cont::Vec& v) {
   return a;
 }
 
+void put_integrate_stats(nlohmann::json& integration, const cont::IntegrateStats& stats) {
+  integration["steps"] = stats.steps;
+  integration["rhs_evals"] = stats.rhs_evals;
+  integration["jacobian_evals"] = stats.jacobian_evals;
+  integration["error_test_failures"] = stats.error_test_failures;
+  integration["nonlinear_failures"] = stats.nonlinear_failures;
+}
+
 std::string shortest(double v) {
   if (std::isnan(v)) return "nan";
   if (std::isinf(v)) return v > 0 ? "inf" : "-inf";

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include <cont/integrate/integrate.hpp>
 #include <cont/types.hpp>
 #include <toml++/toml.h>
 
@@ -17,6 +18,9 @@ namespace aerobif {
 nlohmann::json number_or_null(double v);
 /// A vector as a JSON array, non-finite entries as null.
 nlohmann::json vec_json(const cont::Vec& v);
+/// CVODE's counters into a JSON object (the `integration` table of simulation.json and of each
+/// run in verify.json): steps, rhs_evals, jacobian_evals, error_test_failures, nonlinear_failures.
+void put_integrate_stats(nlohmann::json& integration, const cont::IntegrateStats& stats);
 /// The shortest decimal text that reads back as exactly v ({fmt}'s `{}`: 0.1, 1.225, 1e-09),
 /// "nan", "inf" or "-inf" otherwise: how every CSV and TOML file of a run prints its floats.
 std::string shortest(double v);
