@@ -129,6 +129,13 @@ TEST_CASE("sweep of the Bogdanov-Takens normal form: Hopf curve ends at BT and t
     CHECK(manifest.find("ds_max") != std::string::npos);
     CHECK(manifest.find("aerobif sweep manifest.toml") != std::string::npos);
   }
+  SUBCASE("the summary names the parameters of a curve's points in the order of its ranges") {
+    const auto t = s.run("sweep bt.toml --out run-text --no-plot");
+    REQUIRE(t.code == 0);
+    // "b2 in [...], b1 in [...]; BT1 at b2 = ..., b1 = ...": not an unnamed pair in the other order.
+    CHECK(t.out.find(" at b2 = ") != std::string::npos);
+    CHECK(t.out.find(" at (") == std::string::npos);
+  }
   SUBCASE("aerobif list shows the codimension-2 points") {
     const auto l = s.run("list run");
     CHECK(l.code == 0);
