@@ -30,7 +30,7 @@ struct PlotSpec {
   int dpi = 0;                          ///< png resolution [dots per inch]; 0 = the scripts' 200
   std::vector<std::string> formats;     ///< of png, pdf, svg; empty = png and svg
   std::optional<std::pair<double, double>> xlim, ylim;  ///< axis ranges in the plotted units
-  std::optional<std::string> title;     ///< figure title; unset = the run's name, "" = none
+  std::optional<std::string> title;     ///< figure title; unset or "" = none (a journal's caption says it)
 };
 
 /// Reads `node` (the case's [plot], or null when absent); bad values throw InputError naming
