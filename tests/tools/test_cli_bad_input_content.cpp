@@ -153,3 +153,9 @@ TEST_CASE("diagram --from a diagram of another shape names the file and the labe
              {"run/diagram.json: HB1: unexpected content:", "type must be number"});
   CHECK(!clitest::fs::exists(s.dir / "run2"));
 }
+
+TEST_CASE("a plot measure that is no state nor monitor of the model is an error before the run") {
+  // Caught when the model is known, so a mistyped measure costs no run and no silent "no plot".
+  expect_bad_case("plot-measure", kBrusselator + "[plot]\nmeasure = [\"y\", \"z\"]\n",
+                  {"case.toml", "plot.measure", "unknown measure 'z'", "known: x, y, norm"});
+}

@@ -95,6 +95,12 @@ int run_diagram(const DiagramOptions& opt) {
   CaseSpec spec = read_case_file(opt.case_file, opt.set);  // the periodic steps are resolved later
   ModelInstance model = make_model(spec);
   const int free = model.param_index(spec.continuation.parameter);
+  {  // what [plot] measure may name in a diagram: the states, the monitors, "norm"
+    std::vector<std::string> known = model.state_names;
+    known.insert(known.end(), model.monitor_names.begin(), model.monitor_names.end());
+    known.push_back("norm");
+    check_plot_measures(spec.plot, known, spec.path);
+  }
   if (free < 0) {
     std::string known;
     for (const auto& n : model.param_names) known += (known.empty() ? "" : ", ") + n;

@@ -1,5 +1,6 @@
 #include "aerobif/input/plot_settings.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <fmt/format.h>
 #include <set>
@@ -93,6 +94,15 @@ PlotSpec read_plot_settings(const toml::node* node, const std::string& file) {
     p.title = s->get();
   }
   return p;
+}
+
+void check_plot_measures(const PlotSpec& spec, const std::vector<std::string>& known, const std::string& file) {
+  for (const auto& m : spec.measures)
+    if (std::find(known.begin(), known.end(), m) == known.end()) {
+      std::string names;
+      for (const auto& k : known) names += (names.empty() ? "" : ", ") + k;
+      fail(file, "measure", fmt::format("unknown measure '{}' (known: {})", m, names));
+    }
 }
 
 toml::table plot_settings_table(const PlotSpec& spec, const std::string& default_measure) {

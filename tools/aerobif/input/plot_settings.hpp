@@ -38,6 +38,11 @@ struct PlotSpec {
 PlotSpec read_plot_settings(const toml::node* node, const std::string& file);
 
 /// The resolved [plot] table for a manifest: what read_plot_settings reads back to `spec`, with
+/// Throws InputError(file, "plot.measure", ...) unless every measure of `spec` is one of `known`
+/// (a model's states and monitors, and "norm" for a diagram): checked when the model is known, so
+/// that a mistyped measure is bad input before the run, not a missing figure after it.
+void check_plot_measures(const PlotSpec& spec, const std::vector<std::string>& known, const std::string& file);
+
 /// `default_measure` where the case gave no measure.
 toml::table plot_settings_table(const PlotSpec& spec, const std::string& default_measure);
 
