@@ -8,18 +8,9 @@ A thin caller of the Python package python/aerobif (aerobif.cli.main_diagram), w
 PYTHONPATH; the source tree's python/ is the fallback. Exit codes: 0 drawn, 2 bad arguments or
 data, 4 matplotlib or pandas missing.
 """
-import os
 import sys
 
-try:
-    from aerobif import cli
-except ImportError:
-    sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "python"))
-    try:
-        from aerobif import cli
-    except ImportError as e:
-        print(f"{e} (Debian: apt-get install python3-numpy python3-pandas python3-matplotlib)", file=sys.stderr)
-        sys.exit(4)
+from _package import cli  # the package, or exit 4 naming what is missing
 
 if __name__ == "__main__":
     sys.exit(cli.main_diagram())
