@@ -335,6 +335,14 @@ class Figures(unittest.TestCase):
         r = aerobif_run("plot", "bru", "bru2", "--format", "pdf")
         self.assertIn(os.path.join("bru", "overlay.pdf"), r.stdout)
         self.assertTrue(os.path.exists(os.path.join(SCRATCH, "bru", "overlay.pdf")))
+        # A verification's figure has several panels: an overlay draws one figure per run, and the
+        # files printed are the files written.
+        r = aerobif_run("plot", "bru-verify", "bru-verify", "--format", "png")
+        for k in (1, 2):
+            f = os.path.join("bru-verify", f"overlay-{k}.png")
+            self.assertIn(f, r.stdout)
+            self.assertTrue(os.path.exists(os.path.join(SCRATCH, f)))
+        self.assertNotIn(os.path.join("bru-verify", "overlay.png"), r.stdout)
 
 
 if __name__ == "__main__":

@@ -282,6 +282,8 @@ int run_plot(const PlotOptions& options) {
   if (const int code = report(run_plot_script(fig.script, args)); code != exit_ok) return code;
   if (out.empty()) {
     for (const char* stem : fig.figures) print_written(first, stem, formats);
+  } else if (kind == "verify" && overlay) {  // a verification's figure has several panels: one figure per run
+    for (std::size_t k = 1; k <= opt.run_dirs.size(); ++k) print_written(fmt::format("{}-{}", out, k), "", formats);
   } else if (fig.figures.size() == 1) {
     print_written(out, "", formats);
   } else {
