@@ -7,6 +7,7 @@
 #include <cont/equilibrium_run.hpp>
 
 #include "problems.hpp"
+#include "tests/approx_rel.hpp"
 
 using namespace cont;
 
@@ -75,7 +76,7 @@ TEST_CASE("a branch into the pole of -x + 1/(p - 0.5) ends incomplete as a stall
   const Point& last = br.points.back();
   CHECK(last.p < 0.5);
   CHECK(last.p > 0.4);
-  CHECK(last.u[0] == doctest::Approx(1.0 / (last.p - 0.5)).epsilon(1e-8));
+  CHECK_REL(last.u[0], 1.0 / (last.p - 0.5), 1e-8);
   CHECK(last.u[0] < -20.0);  // |u| over 10 x max(1, |u| at the start = 2)
   // The end is an EP whose note gives the reason.
   const auto eps = br.special_points(PointType::EP);
@@ -124,7 +125,7 @@ TEST_CASE("a branch opening up slowly is not a stall") {
   CAPTURE(r.branches[0].stop_reason);
   CHECK(r.complete);
   CHECK(r.branches[0].stop_reason == "left the parameter range");
-  CHECK(r.branches[0].points.back().u[0] == doctest::Approx(10.0).epsilon(1e-6));
+  CHECK_REL(r.branches[0].points.back().u[0], 10.0, 1e-6);
 }
 
 TEST_CASE("a step that stays at ds_min ends the branch incomplete") {

@@ -6,6 +6,7 @@
 #include <cont/equilibrium_run.hpp>
 
 #include "problems.hpp"
+#include "tests/approx_rel.hpp"
 
 using namespace cont;
 
@@ -56,14 +57,14 @@ TEST_CASE("Brusselator down from b = 3 finds the HB at b = 2 as up from b = 1 an
   // Hopf at b = 1 + a² = 2 with ω = a = 1; the mission tolerance is |Δp| ≤ 1e-6·max(1, |p|).
   CHECK(std::abs(hb_down->point.p - 2.0) <= 1e-6 * 2.0);
   CHECK(std::abs(hb_down->point.p - hb_up->point.p) <= 1e-6 * 2.0);
-  CHECK(hb_down->omega == doctest::Approx(1.0).epsilon(1e-8));
+  CHECK_REL(hb_down->omega, 1.0, 1e-8);
   CHECK(hb_down->located == Located::converged);
   const auto& pts = down.branches[0].points;
   CHECK(pts.front().p == 3.0);
   CHECK(!pts.front().stable);  // b > 2: unstable focus
   const SpecialPoint* ep = first_of(down, PointType::EP);
   REQUIRE(ep);
-  CHECK(ep->point.p == doctest::Approx(1.0).epsilon(1e-9));
+  CHECK_REL(ep->point.p, 1.0, 1e-9);
   CHECK(pts.back().stable);
 }
 

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "models/expression/expression_monitors.hpp"
+#include "tests/approx_rel.hpp"
 
 using models::ExpressionError;
 using models::ExpressionMonitors;
@@ -42,9 +43,9 @@ TEST_CASE("monitors evaluate expressions of the states and parameters in definit
   m.evaluate(x, p, out);
   REQUIRE(out.size() == 3);
   // Same operations as <cmath> in the same order: equal to the last bit or nearly.
-  CHECK(out[0] == doctest::Approx(0.3 * 0.3 + 1.7 * 1.7).epsilon(1e-15));
-  CHECK(out[1] == doctest::Approx(std::atan2(-1.7, 0.3)).epsilon(1e-15));
-  CHECK(out[2] == doctest::Approx(2.5 * 0.3 - M_PI).epsilon(1e-15));
+  CHECK_REL(out[0], 0.3 * 0.3 + 1.7 * 1.7, 1e-15);
+  CHECK_REL(out[1], std::atan2(-1.7, 0.3), 1e-15);
+  CHECK_REL(out[2], 2.5 * 0.3 - M_PI, 1e-15);
 }
 
 TEST_CASE("no monitors give an empty output") {
